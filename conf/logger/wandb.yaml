@@ -1,0 +1,3 @@
+name: wandb
+project: dexmachina-open
+mode: offline   # offline never needs a network; set online to sync

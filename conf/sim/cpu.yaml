@@ -1,0 +1,6 @@
+defaults:
+  - auto
+  - _self_
+
+name: cpu
+backend: cpu

@@ -1,0 +1,1 @@
+"""Hydra plugins of this project: the `clip` config source and the integer-range sweeper."""

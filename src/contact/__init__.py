@@ -1,0 +1,1 @@
+"""Stage `contact`: demonstrated hand-object contacts mapped onto robot collision links."""

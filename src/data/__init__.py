@@ -1,0 +1,1 @@
+"""Stage `data`: demonstrations (ARCTIC, DexMachina-processed, synthetic) and articulated object assets."""

@@ -1,0 +1,1 @@
+"""Stage `eval`: ADD-AUC evaluation, the hand x clip heatmap, rollout videos."""

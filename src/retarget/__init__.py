@@ -1,0 +1,1 @@
+"""Stage `retarget`: batched kinematic retargeting of both hands and the object-aware physics replay."""

@@ -1,0 +1,1 @@
+"""Stage `rl`: the bimanual environment, rewards, curricula and PPO training."""

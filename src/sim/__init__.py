@@ -1,0 +1,1 @@
+"""Simulation: hand and object models, scene composition, batched MuJoCo Warp and C MuJoCo backends."""

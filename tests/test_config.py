@@ -1,0 +1,61 @@
+"""Config composition for every group option, clip strings, and command-line overrides."""
+
+from __future__ import annotations
+
+import pytest
+
+from src.data.clips import parse_clip
+from src.entry import FILE_GROUPS, check_group_overrides, group_options
+
+
+@pytest.mark.parametrize("group", FILE_GROUPS)
+def test_every_group_option_composes(compose, group):
+    options = group_options(group)
+    assert options, f"conf/{group}/ is empty"
+    for option in options:
+        cfg = compose(f"{group}={option}")
+        assert cfg[group].name == option
+
+
+def test_defaults_and_overrides(compose):
+    cfg = compose()
+    assert (cfg.hand.name, cfg.clip.name, cfg.method.name, cfg.seed) == ("allegro", "lidbox-0-100", "ours", 0)
+    cfg = compose("hand=schunk", "rl.num_envs=8192", "seed=3", "clip=ketchup-30-230-s02")
+    assert (cfg.hand.name, cfg.rl.num_envs, cfg.seed) == ("schunk", 8192, 3)
+    assert (cfg.clip.obj, cfg.clip.start, cfg.clip.end, cfg.clip.subject, cfg.clip.use) == (
+        "ketchup",
+        30,
+        230,
+        "s02",
+        "u01",
+    )
+    assert cfg.run.dir == "outputs/runs/default/schunk/ketchup-30-230/ours/seed3"
+
+
+def test_sim_presets_inherit(compose):
+    for backend in ("warp", "cpu"):
+        cfg = compose(f"sim={backend}")
+        assert cfg.sim.backend == backend and cfg.sim.substeps == 2
+
+
+def test_clip_strings():
+    c = parse_clip("waffleiron-0-300")
+    assert (c.obj, c.start, c.end, c.subject, c.use, c.num_frames) == (
+        "waffleiron",
+        0,
+        300,
+        "s01",
+        "u01",
+        300,
+    )
+    assert parse_clip("notebook-10-20-s02-u03").sequence == "notebook_use_03"
+    for bad in ("ketchup", "ketchup-100-50", "Ketchup-0-1", "ketchup-0-10-x01"):
+        with pytest.raises(ValueError, match="clip"):
+            parse_clip(bad)
+
+
+def test_unknown_options_are_one_line_listing_valid_names():
+    msg = check_group_overrides(["hand=allegro,shadow"])
+    assert msg == "unknown hand 'shadow'; valid: ability, allegro, dexrobot, inspire, schunk, xhand"
+    assert "not of the form" in check_group_overrides(["clip=ketchup"])
+    assert check_group_overrides(["hand=allegro", "seed=0-4", "rl.num_envs=8"]) is None

@@ -1,0 +1,30 @@
+"""Every stage entry answers --help with its groups and rejects unknown options in one line."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import run_module
+
+ENTRIES = [
+    "src.data.prepare",
+    "src.retarget",
+    "src.contact",
+    "src.rl.train",
+    "src.eval.evaluate",
+    "src.eval.heatmap",
+]
+
+
+@pytest.mark.parametrize("module", ENTRIES)
+def test_help_lists_groups(module):
+    r = run_module(module, "--help")
+    assert r.returncode == 0, r.stderr
+    for group in ("hand:", "clip:", "method:", "sim:", "rl:", "eval:", "logger:"):
+        assert group in r.stdout
+
+
+@pytest.mark.parametrize("module", ENTRIES)
+def test_unknown_hand_is_one_line(module):
+    r = run_module(module, "hand=shadow")
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and "valid: ability, allegro" in r.stderr

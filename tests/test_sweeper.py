@@ -1,0 +1,50 @@
+"""The integer-range sweep syntax (seed=0-4) on top of Hydra's native sweeps, and the dry-run contract."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import run_module
+
+from hydra_plugins.dexmachina_plugins.range_sweeper import expand_ranges
+
+
+def test_expand_ranges_unit():
+    assert expand_ranges(["0-4"]) == [0, 1, 2, 3, 4]
+    assert expand_ranges(["0-4", 7]) == [0, 1, 2, 3, 4, 7]
+    assert expand_ranges(["ketchup-0-100", "a"]) == ["ketchup-0-100", "a"]
+    assert expand_ranges([3]) == [3]
+    with pytest.raises(ValueError, match="empty"):
+        expand_ranges(["5-2"])
+
+
+def dry_jobs(*overrides: str) -> list[str]:
+    r = run_module("src.rl.train", "-m", *overrides, "dry_run=true")
+    assert r.returncode == 0, r.stderr
+    return [ln for ln in r.stdout.splitlines() if ln.startswith("job ")]
+
+
+def test_readme_sweep_gives_20_distinct_jobs():
+    jobs = dry_jobs("hand=allegro,schunk", "method=ours,objdex", "seed=0-4")
+    assert len(jobs) == 20 and len(set(jobs)) == 20
+    assert "job hand=schunk clip=lidbox-0-100 method=objdex seed=4" in jobs
+
+
+def test_range_mixed_with_values_and_native_syntax():
+    assert [j.split("seed=")[1] for j in dry_jobs("seed=0-2,7")] == ["0", "1", "2", "7"]
+    assert [j.split("seed=")[1] for j in dry_jobs("seed=range(0,3)")] == ["0", "1", "2"]
+    jobs = dry_jobs("clip=lidbox-0-100,booklet-0-300")  # dashes inside clip names are not ranges
+    assert [j.split()[2] for j in jobs] == ["clip=lidbox-0-100", "clip=booklet-0-300"]
+
+
+def test_single_dry_run_line():
+    r = run_module("src.rl.train", "hand=schunk", "seed=3", "dry_run=true")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "job hand=schunk clip=lidbox-0-100 method=ours seed=3"
+
+
+def test_failed_jobs_do_not_stop_the_sweep():
+    # Until training is built every real (non-dry) job fails: both must still run and be reported.
+    r = run_module("src.rl.train", "-m", "seed=0,1")
+    assert r.returncode == 1
+    assert "2 job(s) failed:" in r.stderr
+    assert "seed=0: NotBuiltError" in r.stderr and "seed=1: NotBuiltError" in r.stderr
