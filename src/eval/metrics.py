@@ -1,0 +1,65 @@
+"""ADD and ADD-AUC for articulated objects, the project's success metric (paper appendix "Policy
+Evaluation Setup", which the reference implementation never shipped).
+
+Definition (one place, used by every method, the kinematic baseline included):
+    parts:  the bottom part is posed by the object base pose (p, q); the top part by the base pose after a
+            rotation by the hinge angle about the canonical -z axis through the origin.
+    ADD_{t,n} = mean_p || T_achieved(t, n) v_p - T_demo(t, n) v_p ||   over the surface points v_p of part n
+    ADD_t     = mean_n ADD_{t,n}                                         (average over parts, then AUC)
+    success(tau) = fraction of the T frames with ADD_t <= tau,  tau in [0, tau_max], tau_max = 0.10 m
+    ADD-AUC   = (1 / tau_max) * integral_0^tau_max success(tau) d tau  =  mean_t max(0, 1 - ADD_t / tau_max)
+A frame after an early termination has ADD = inf: it fails at every threshold. ADD-AUC lies in [0, 1] and
+is 1 exactly for a perfect replay. Reported as the mean over episodes (and seeds) with its std.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from src import quat
+
+HINGE_AXIS = (0.0, 0.0, -1.0)  # canonical frame, ARCTIC convention
+TAU_MAX = 0.10  # m
+
+
+def pose_parts(
+    obj_pos: torch.Tensor, obj_quat: torch.Tensor, hinge: torch.Tensor, part_points: torch.Tensor
+) -> torch.Tensor:
+    """World positions of the part surface points.
+
+    obj_pos (..., 3), obj_quat (..., 4) wxyz, hinge (...,) rad, part_points (N=2, P, 3) canonical frame
+    -> (..., N, P, 3). Part 0 is the bottom (rigid with the base), part 1 the top (on the hinge).
+    """
+    axis = part_points.new_tensor(HINGE_AXIS)
+    q_top = quat.mul(obj_quat, quat.about_axis(axis, hinge))  # (..., 4)
+    q_parts = torch.stack((obj_quat, q_top), dim=-2)  # (..., N, 4)
+    pts = quat.rotate(q_parts[..., None, :], part_points)  # (..., N, P, 3)
+    return pts + obj_pos[..., None, None, :]
+
+
+def add_per_part(achieved: torch.Tensor, target: torch.Tensor, part_points: torch.Tensor) -> torch.Tensor:
+    """ADD per part. achieved, target (..., 8) = pos (3), quat wxyz (4), hinge (1) -> (..., N) metres."""
+    a = pose_parts(achieved[..., :3], achieved[..., 3:7], achieved[..., 7], part_points)
+    b = pose_parts(target[..., :3], target[..., 3:7], target[..., 7], part_points)
+    return (a - b).norm(dim=-1).mean(dim=-1)
+
+
+def frame_add(add_parts: torch.Tensor, alive: torch.Tensor) -> torch.Tensor:
+    """(..., T, N) per-part ADD and (..., T) alive mask -> (..., T) ADD per frame, inf where not alive."""
+    add = add_parts.mean(dim=-1)
+    return torch.where(alive, add, torch.full_like(add, float("inf")))
+
+
+def success_curve(add: torch.Tensor, thresholds: torch.Tensor) -> torch.Tensor:
+    """(..., T) frame ADD, (S,) thresholds -> (..., S) fraction of frames with ADD <= threshold."""
+    return (add[..., None, :] <= thresholds[:, None]).float().mean(dim=-1)
+
+
+def add_auc(add: torch.Tensor, tau_max: float = TAU_MAX) -> torch.Tensor:
+    """(..., T) frame ADD -> (...) area under the success curve on [0, tau_max], divided by tau_max."""
+    return (1.0 - add / tau_max).clamp(min=0.0).mean(dim=-1)
+
+
+def thresholds(num: int = 101, tau_max: float = TAU_MAX) -> torch.Tensor:
+    """(S,) evenly spaced ADD thresholds from 0 to tau_max, for plotting and the eval artifact."""
+    return torch.linspace(0.0, tau_max, num)

@@ -1,0 +1,43 @@
+"""Batched simulation backends behind one interface: MuJoCo Warp on the GPU, C MuJoCo on the CPU.
+
+`make_backend(model, num_worlds, sim_cfg, device)` picks by `sim.backend` (auto: warp when CUDA is
+visible, else cpu). Both expose the same torch views and methods (see `base.SimBackend`).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import torch
+
+from src.sim.backends.base import SimBackend
+
+
+def resolve_backend(name: str) -> str:
+    """auto -> warp when a CUDA device is visible, else cpu."""
+    if name == "auto":
+        return "warp" if torch.cuda.is_available() else "cpu"
+    if name not in ("warp", "cpu"):
+        raise ValueError(f"sim.backend '{name}' is not one of auto, warp, cpu")
+    return name
+
+
+def make_backend(
+    model: mujoco.MjModel,
+    num_worlds: int,
+    backend: str = "auto",
+    substeps: int = 1,
+    device: str | None = None,
+    **options,
+) -> SimBackend:
+    """Create the backend for `model` with `num_worlds` worlds, stepping `substeps` physics steps per step()."""
+    name = resolve_backend(backend)
+    if name == "cpu":
+        from src.sim.backends.cpu import CpuBackend
+
+        return CpuBackend(model, num_worlds, substeps=substeps, **options)
+    from src.sim.backends.warp import WarpBackend
+
+    return WarpBackend(model, num_worlds, substeps=substeps, device=device, **options)
+
+
+__all__ = ["SimBackend", "make_backend", "resolve_backend"]

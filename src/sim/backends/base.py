@@ -1,0 +1,62 @@
+"""The batched simulation interface shared by the CPU and the Warp backends.
+
+B worlds of one compiled MjModel. State and inputs are torch tensors that ALIAS the backend's own
+memory (no copies): write controls in place (`backend.ctrl[:] = ...`), read state from the views.
+
+Timing of sensors: after `step()`, `sensordata` holds the sensors of the state at the start of the last
+physics substep for acceleration-stage sensors (contacts), and of the post-step state for
+position-stage sensors (keypoints, frames) on the Warp backend; the CPU backend reports every sensor
+at the start of its last substep (at most one substep, 1/120 s, behind). After `reset()`, the sensors of
+the reset worlds describe their new state on both backends.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import mujoco
+import torch
+
+
+class SimBackend(ABC):
+    model: mujoco.MjModel
+    num_worlds: int
+    substeps: int
+    device: torch.device
+    qpos: torch.Tensor  # (B, nq)
+    qvel: torch.Tensor  # (B, nv)
+    ctrl: torch.Tensor  # (B, nu)
+    qfrc_applied: torch.Tensor  # (B, nv) generalized forces, held over the substeps
+    xfrc_applied: torch.Tensor  # (B, nbody, 6) world force and torque at each body's COM
+    sensordata: torch.Tensor  # (B, nsensordata)
+
+    @abstractmethod
+    def step(self) -> None:
+        """Advance every world by `substeps` physics steps with the current inputs."""
+
+    @abstractmethod
+    def reset(self, mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        """Set the state of the worlds in `mask` (B,) to `qpos` (B, nq) / `qvel` (B, nv) rows; others untouched.
+
+        Inputs (ctrl, applied forces) of reset worlds are zeroed; warm starts cleared; sensors refreshed.
+        """
+
+    @abstractmethod
+    def set_gravity(self, gravity: torch.Tensor) -> None:
+        """Gravity (3,) for all worlds or (B, 3) per world, m/s^2."""
+
+    @abstractmethod
+    def set_friction_scale(self, scale: torch.Tensor | float) -> None:
+        """Scale every geom's sliding friction relative to the model's: a float or (B,) per world."""
+
+    @abstractmethod
+    def unstable(self) -> torch.Tensor:
+        """(B,) bool: worlds whose state is non-finite or whose solver buffers overflowed."""
+
+    @property
+    def nq(self) -> int:
+        return self.model.nq
+
+    @property
+    def nv(self) -> int:
+        return self.model.nv

@@ -1,0 +1,112 @@
+"""MuJoCo Warp backend: B worlds on one device, each control step replayed from a captured CUDA graph.
+
+The graph holds `substeps` calls of `mujoco_warp.step` followed by kinematics and position sensors, so
+that keypoint sensors describe the post-step state. Model fields that may change at run time (gravity,
+friction) are given a per-world leading dimension before capture and are only written in place after it
+(rebinding a field after capture would be silently ignored by the graph).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import mujoco_warp as mjw
+import numpy as np
+import torch
+import warp as wp
+
+from src.sim.backends.base import SimBackend
+
+
+class WarpBackend(SimBackend):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        num_worlds: int,
+        substeps: int = 1,
+        device: str | None = None,
+        nconmax: int = 64,
+        njmax: int = 256,
+        graph: bool | None = None,
+    ):
+        wp.init()
+        self.model, self.num_worlds, self.substeps = model, num_worlds, substeps
+        wdev = wp.get_device(device or ("cuda:0" if torch.cuda.is_available() else "cpu"))
+        self.device = torch.device("cuda", wdev.ordinal) if wdev.is_cuda else torch.device("cpu")
+        self._wdev = wdev
+        with wp.ScopedDevice(wdev):
+            self.m = mjw.put_model(model, batch_sizes={"geom_friction": num_worlds})
+            g = np.tile(np.asarray(model.opt.gravity, np.float32), (num_worlds, 1))  # (B, 3)
+            self.m.opt.gravity = wp.array(g, dtype=wp.vec3)
+            self.d = mjw.make_data(model, nworld=num_worlds, nconmax=nconmax, njmax=njmax)
+            mjw.forward(self.m, self.d)
+        t = wp.to_torch
+        self.qpos, self.qvel, self.ctrl = t(self.d.qpos), t(self.d.qvel), t(self.d.ctrl)
+        self.qfrc_applied = t(self.d.qfrc_applied)
+        self.xfrc_applied = t(self.d.xfrc_applied).view(num_worlds, model.nbody, 6)
+        self.sensordata = t(self.d.sensordata)
+        self._gravity = t(self.m.opt.gravity).view(num_worlds, 3)
+        self._friction = t(self.m.geom_friction).view(num_worlds, model.ngeom, 3)
+        self._friction0 = self._friction[0, :, 0].clone()  # (ngeom,)
+        self._reset_mask = wp.zeros(num_worlds, dtype=bool, device=wdev)
+        self._use_graph = wdev.is_cuda if graph is None else graph
+        self._step_graph = self._capture(self._step_body)
+        self._sense_graph = self._capture(self._sense_body)
+        self._reset_graph = self._capture(self._reset_body)
+
+    def _step_body(self) -> None:
+        for _ in range(self.substeps):
+            mjw.step(self.m, self.d)
+        self._sense_body()
+
+    def _sense_body(self) -> None:
+        mjw.kinematics(self.m, self.d)
+        mjw.sensor_pos(self.m, self.d)
+
+    def _reset_body(self) -> None:
+        mjw.reset_data(self.m, self.d, reset=self._reset_mask)
+
+    def _capture(self, fn):
+        if not self._use_graph:
+            return None
+        with wp.ScopedDevice(self._wdev):
+            fn()  # warm up: compile kernels and allocate outside the capture
+            with wp.ScopedCapture() as cap:
+                fn()
+        return cap.graph
+
+    def _launch(self, graph, fn) -> None:
+        with wp.ScopedDevice(self._wdev):
+            if graph is not None:
+                wp.capture_launch(graph)
+            else:
+                fn()
+
+    def step(self) -> None:
+        self._launch(self._step_graph, self._step_body)
+
+    def reset(self, mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        mask = mask.to(self.device, torch.bool)
+        wp.to_torch(self._reset_mask).copy_(mask)
+        self._launch(self._reset_graph, self._reset_body)  # clears warm start, ctrl, applied forces
+        self.qpos[mask] = qpos[mask].to(self.qpos)
+        self.qvel[mask] = qvel[mask].to(self.qvel)
+        self._launch(self._sense_graph, self._sense_body)
+
+    def set_gravity(self, gravity: torch.Tensor) -> None:
+        self._gravity.copy_(torch.as_tensor(gravity, dtype=torch.float32, device=self.device).expand_as(self._gravity))
+
+    def set_friction_scale(self, scale: torch.Tensor | float) -> None:
+        s = torch.as_tensor(scale, dtype=torch.float32, device=self.device).reshape(-1, 1)  # (B or 1, 1)
+        self._friction[:, :, 0] = self._friction0 * s
+
+    def unstable(self) -> torch.Tensor:
+        bad = ~(torch.isfinite(self.qpos).all(1) & torch.isfinite(self.qvel).all(1))
+        overflow = getattr(self.d, "overflow", None)
+        if overflow is not None:
+            bad |= wp.to_torch(overflow).reshape(self.num_worlds) != 0
+        return bad
+
+
+def default_sizes(model: mujoco.MjModel) -> dict[str, int]:
+    """A first guess at per-world contact and constraint buffers; tune with a measured run."""
+    return {"nconmax": int(max(16, 4 * model.ngeom)), "njmax": int(max(64, 12 * model.ngeom))}

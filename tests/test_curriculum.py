@@ -1,0 +1,93 @@
+"""The virtual-controller curriculum decays on progress, holds without it; the ManipTrans schedules."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum, exp_schedule
+
+
+def make(**kw) -> VirtualControllerCurriculum:
+    base = dict(
+        kp_init=400.0,
+        kv_init=40.0,
+        decay_kp=0.5,
+        decay_kv=0.8,
+        window=4,
+        wait=2,
+        gap=3,
+        thresholds={"task": 0.6, "contact": 0.1},
+        hard_stop=1000,
+    )
+    base.update(kw)
+    return VirtualControllerCurriculum(**base)
+
+
+def feed(c, task, contact=0.5, length=100, n=4, clip_len=100):
+    c.record({"task": torch.full((n,), task), "contact": torch.full((n,), contact)}, torch.full((n,), length), clip_len)
+
+
+def test_decays_when_thresholds_pass():
+    c = make()
+    changes, gains = [], []
+    for it in range(20):
+        feed(c, task=0.9)
+        changes.append(c.update(it))
+        gains.append((c.kp, c.kv))
+    assert changes[:2] == [False, False]  # wait
+    assert changes[2] is True and gains[2] == (200.0, 32.0)
+    assert changes[3:5] == [False, False]  # gap and refilled window
+    assert c.decays >= 4
+
+
+def test_holds_when_a_threshold_fails():
+    c = make()
+    for it in range(30):
+        feed(c, task=0.5)  # task below 0.6
+        assert not c.update(it)
+    c2 = make()
+    for it in range(30):
+        feed(c2, task=0.9, contact=0.05)  # contact below its threshold
+        assert not c2.update(it)
+    c3 = make()
+    for it in range(30):
+        feed(c3, task=0.9, length=50)  # episodes terminate half way
+        assert not c3.update(it)
+    assert c.kp == c2.kp == c3.kp == 400.0
+
+
+def test_floor_and_hard_stop_zero_the_gains():
+    c = make(floor=0.2)
+    it = 0
+    while c.active and it < 200:
+        feed(c, task=0.9)
+        c.update(it)
+        it += 1
+    assert c.kp == 0.0 and c.kv == 0.0 and c.decays == 3  # 400 -> 200 -> 100 -> 50 < 80
+    h = make(hard_stop=5)
+    for it in range(7):
+        feed(h, task=0.1)
+        h.update(it)
+    assert h.kp == 0.0
+
+
+def test_sampled_gains_and_state_round_trip():
+    c = make(lower_ratio=0.8)
+    g = c.sample(1000, torch.device("cpu"), torch.Generator().manual_seed(0))
+    assert g.kp.shape == (1000, 7) and g.kp.min() >= 320.0 and g.kp.max() <= 400.0
+    assert torch.all(g.strength == 1.0)
+    feed(c, task=0.9)
+    d = make()
+    d.load_state_dict(c.state_dict())
+    assert d.state_dict() == c.state_dict()
+
+
+def test_maniptrans_schedule():
+    s = ManipTransSchedule(final_iter=1000, interval=250)
+    v0, v_end = s.values(0), s.values(5000)
+    assert v0["gravity"] == pytest.approx(0.0) and v_end["gravity"] == pytest.approx(9.805)
+    assert v0["friction"] == 4.0 and v_end["friction"] == pytest.approx(1.0)
+    assert s.values(499)["friction"] == pytest.approx(4.0 * 0.25**0.25)
+    assert s.update(0) and not s.update(10) and s.update(250)
+    assert exp_schedule(1.0, 0.01, 100, 10, 100) == pytest.approx(0.01)
