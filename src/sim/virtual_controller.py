@@ -5,9 +5,10 @@ Gains are mass-normalised (kp in 1/s^2, kv in 1/s): the generalised force on DoF
 with M_ii the object's joint-space inertia at rest, e the error to the target (position in world
 frame, rotation as a rotation vector in the body frame, hinge angle) and v* the demonstrated velocity,
 so one set of gains behaves alike on a 5 g lid and a 1 kg box, and the explicit force stays stable at
-the control rate (kp dt^2 << 1). Gravity is compensated in proportion to the controller's strength
-(kp / kp_init), through forces at each part's centre of mass. With all gains zero the object is free:
-no force at all is applied.
+the control rate (kp dt^2 << 1). Two feed-forward terms scale with the controller's strength
+(kp / kp_init): gravity compensation, through forces at each part's centre of mass, and the joint damping
+at the demonstrated velocity (a light lid's hinge damping would otherwise dominate its mass-normalised
+PD force). With all gains zero the object is free: no force at all is applied.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ class ObjectDofs:
     qvel: tuple[int, ...]  # 7: root linear vel (world), angular vel (body frame), hinge rate
     bodies: tuple[int, int]  # bottom, top
     inertia: tuple[float, ...]  # (7,) diagonal of the joint-space inertia at qpos0
+    damping: tuple[float, ...]  # (7,) passive joint damping
     masses: tuple[float, float]
 
     @classmethod
@@ -45,7 +47,8 @@ class ObjectDofs:
         inertia = tuple(float(full[i, i]) for i in qvel)
         bodies = (model.body(f"{prefix}bottom").id, model.body(f"{prefix}top").id)
         masses = tuple(float(model.body_mass[b]) for b in bodies)
-        return cls(qpos=qpos, qvel=qvel, bodies=bodies, inertia=inertia, masses=masses)
+        damping = tuple(float(model.dof_damping[i]) for i in qvel)
+        return cls(qpos=qpos, qvel=qvel, bodies=bodies, inertia=inertia, damping=damping, masses=masses)
 
 
 def object_state(qpos: torch.Tensor, dofs: ObjectDofs) -> torch.Tensor:
@@ -77,7 +80,7 @@ def pd_forces(
     v_target = torch.cat((target_vel[:, :3], w_target, target_vel[:, 6:]), dim=-1)
     acc = gains.kp * torch.cat((e_pos, e_rot, e_hinge), dim=-1) + gains.kv * (v_target - v)
     acc = torch.maximum(torch.minimum(acc, max_accel), -max_accel)
-    return acc * acc.new_tensor(dofs.inertia)
+    return acc * acc.new_tensor(dofs.inertia) + gains.strength * acc.new_tensor(dofs.damping) * v_target
 
 
 def gravity_compensation(gravity: torch.Tensor, strength: torch.Tensor, dofs: ObjectDofs) -> torch.Tensor:

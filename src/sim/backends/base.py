@@ -3,11 +3,9 @@
 B worlds of one compiled MjModel. State and inputs are torch tensors that ALIAS the backend's own
 memory (no copies): write controls in place (`backend.ctrl[:] = ...`), read state from the views.
 
-Timing of sensors: after `step()`, `sensordata` holds the sensors of the state at the start of the last
-physics substep for acceleration-stage sensors (contacts), and of the post-step state for
-position-stage sensors (keypoints, frames) on the Warp backend; the CPU backend reports every sensor
-at the start of its last substep (at most one substep, 1/120 s, behind). After `reset()`, the sensors of
-the reset worlds describe their new state on both backends.
+Timing of sensors: after `step()`, `sensordata` holds the sensors that MuJoCo computed at the start of
+the last physics substep (one substep, 1/120 s, behind the state), on both backends. After `reset()`,
+the position-stage sensors of the reset worlds describe their new state.
 """
 
 from __future__ import annotations

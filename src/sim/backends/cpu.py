@@ -79,8 +79,12 @@ class CpuBackend(SimBackend):
     def step(self) -> None:
         B, n = self.num_worlds, self.substeps
         states = np.empty((B, n, self.state.shape[1]))
+        expected = self._time.numpy()[:, 0] + n * self.model.opt.timestep
         self._run(slice(None), n, states, self._sensors)
         self.state[:] = states[:, -1]
+        # C MuJoCo resets a world whose state went bad (and warns) instead of propagating NaN; its clock
+        # then restarts, which is how such a world is found here
+        self._reset_by_mujoco = np.abs(self._time.numpy()[:, 0] - expected) > 0.5 * self.model.opt.timestep
 
     def _refresh_sensors(self, mask: np.ndarray) -> None:
         """Sensors of the current state of the worlds in `mask`: a one-step rollout whose state is dropped."""
@@ -133,7 +137,8 @@ class CpuBackend(SimBackend):
         return self._friction0
 
     def unstable(self) -> torch.Tensor:
-        return ~torch.from_numpy(np.isfinite(self.state).all(axis=1))
+        bad = ~np.isfinite(self.state).all(axis=1) | getattr(self, "_reset_by_mujoco", False)
+        return torch.from_numpy(np.asarray(bad, bool))
 
     def close(self) -> None:
         self._rollout.close()

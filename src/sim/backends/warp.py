@@ -1,7 +1,8 @@
 """MuJoCo Warp backend: B worlds on one device, each control step replayed from a captured CUDA graph.
 
-The graph holds `substeps` calls of `mujoco_warp.step` followed by kinematics and position sensors, so
-that keypoint sensors describe the post-step state. Model fields that may change at run time (gravity,
+The graph holds `substeps` calls of `mujoco_warp.step`; as in C MuJoCo, the sensors are those computed at
+the start of the last substep. After a reset, kinematics and position sensors are recomputed and kept for
+the reset worlds only, so both backends report the same quantities. Model fields that may change at run time (gravity,
 friction) are given a per-world leading dimension before capture and are only written in place after it
 (rebinding a field after capture would be silently ignored by the graph).
 """
@@ -56,7 +57,6 @@ class WarpBackend(SimBackend):
     def _step_body(self) -> None:
         for _ in range(self.substeps):
             mjw.step(self.m, self.d)
-        self._sense_body()
 
     def _sense_body(self) -> None:
         mjw.kinematics(self.m, self.d)
@@ -88,9 +88,11 @@ class WarpBackend(SimBackend):
         mask = mask.to(self.device, torch.bool)
         wp.to_torch(self._reset_mask).copy_(mask)
         self._launch(self._reset_graph, self._reset_body)  # clears warm start, ctrl, applied forces
-        self.qpos[mask] = qpos[mask].to(self.qpos)
-        self.qvel[mask] = qvel[mask].to(self.qvel)
+        self.qpos.copy_(torch.where(mask[:, None], qpos.to(self.qpos), self.qpos))
+        self.qvel.copy_(torch.where(mask[:, None], qvel.to(self.qvel), self.qvel))
+        before = self.sensordata.clone()
         self._launch(self._sense_graph, self._sense_body)
+        self.sensordata.copy_(torch.where(mask[:, None], self.sensordata, before))
 
     def set_gravity(self, gravity: torch.Tensor) -> None:
         self._gravity.copy_(torch.as_tensor(gravity, dtype=torch.float32, device=self.device).expand_as(self._gravity))

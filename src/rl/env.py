@@ -1,0 +1,253 @@
+"""The batched bimanual environment: wires the backend, task targets, actions, rewards and observations.
+
+One `step(action)` is: actions -> PD targets; virtual object controller forces; `substeps` physics steps;
+rewards and terminations on the new state; finished worlds reset in place; observations. Everything is
+a batched torch operation on the backend's views, with no host synchronisation per step. The pieces
+(src/rl/actions.py, rewards.py, observations.py, src/sim/virtual_controller.py) are pure functions that
+are tested alone; this module only decides their order. `make_env(cfg)` builds it from the config.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import torch
+
+from src.rl import observations as O
+from src.rl import rewards as R
+from src.rl.actions import ActionMap
+from src.rl.curriculum import Gains
+from src.rl.task import TaskData
+from src.sim.backends.base import SimBackend
+from src.sim.handmodel import HandModel
+from src.sim.layout import SceneLayout
+from src.sim.virtual_controller import gravity_compensation, pd_forces
+
+REWARD_TERMS = ("task", "imitation", "bc", "contact")
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    weights: dict[str, float]  # task, imitation, bc, contact, action, force
+    task_betas: tuple[float, float, float] = (10.0, 1.0, 5.0)
+    imitation_beta: float = 20.0
+    bc_beta: float = 10.0
+    contact_beta: float = 10.0
+    contact_dmax: float = 1.0
+    force_threshold: float = 500.0
+
+
+@dataclass(frozen=True)
+class TerminationConfig:
+    drop_below: float = 0.65  # m: object base under this height ends the episode
+    early_task: float = 0.0  # >0: end when the running mean task reward falls below it (checked every 5 steps)
+    early_grace: int = 5  # steps before the early-termination check starts
+
+
+@dataclass
+class State:
+    """What one step reads from the backend (sides stacked: left, right)."""
+
+    q: torch.Tensor  # (B, 2, J)
+    qd: torch.Tensor  # (B, 2, J)
+    q_act: torch.Tensor  # (B, 2, A)
+    obj: torch.Tensor  # (B, 8)
+    obj_vel: torch.Tensor  # (B, 7) linear world, angular body, hinge rate
+    keypoints: torch.Tensor  # (B, 2, Kp, 3)
+    wrist: torch.Tensor  # (B, 2, 7)
+    contact_valid: torch.Tensor  # (B, 2, N, K)
+    contact_pos: torch.Tensor  # (B, 2, N, K, 3) object base frame
+    contact_force: torch.Tensor  # (B, 2, N, K)
+
+
+@dataclass
+class BimanualEnv:
+    backend: SimBackend
+    layout: SceneLayout
+    hand: HandModel
+    task: TaskData
+    actions: ActionMap
+    rewards: RewardConfig
+    terminations: TerminationConfig
+    scales: O.ObsScales = field(default_factory=O.ObsScales)
+    max_accel: tuple[float, ...] = (50.0, 50.0, 50.0, 500.0, 500.0, 500.0, 500.0)
+    tip_index: tuple[tuple[int, ...], tuple[int, ...]] | None = None  # keypoint indices of the fingertips
+
+    def __post_init__(self) -> None:
+        b, dev = self.backend, self.backend.device
+        self.device, self.num_envs = dev, b.num_worlds
+        self.layout = self.layout.to(dev)
+        self.T = self.task.num_frames
+        B = self.num_envs
+        self.t = torch.zeros(B, dtype=torch.long, device=dev)
+        self.targets = self.task.q_ref_act[0].expand(B, -1, -1).clone()  # (B, 2, A)
+        self.ep_sums = torch.zeros(B, len(REWARD_TERMS), device=dev)
+        self.gravity = torch.tensor(b.model.opt.gravity, dtype=torch.float32, device=dev)
+        self.gains = Gains(*(torch.zeros(B, 7, device=dev) for _ in range(2)), torch.zeros(B, 1, device=dev))
+        self.maniptrans_eps: tuple[float, float, float] | None = None  # (finger, pos, rot) thresholds
+        self._max_accel = torch.tensor(self.max_accel, device=dev)
+        lo = [torch.as_tensor(sm.lower, dtype=torch.float32) for sm in self.hand.sides]
+        hi = [torch.as_tensor(sm.upper, dtype=torch.float32) for sm in self.hand.sides]
+        self._lower, self._upper = torch.stack(lo).to(dev), torch.stack(hi).to(dev)
+        tips = self.tip_index or tuple(
+            tuple(sm.keypoint_sites.index(s) for s in sm.tip_sites) for sm in self.hand.sides
+        )
+        self._tips = torch.as_tensor(tips, device=dev)  # (2, nt)
+        self._init_qpos = self._initial_qpos()
+        self.reset(torch.ones(B, dtype=torch.bool, device=dev))
+        self.act_dim = 2 * self.actions.lower.shape[1]
+        self.obs_dim = self.observe().shape[1]
+
+    # ------------------------------------------------------------------ state in and out of the backend
+    def _initial_qpos(self) -> torch.Tensor:
+        """(nq,) the episode start: demo frame 0 for the object, replayed frame 0 for both hands."""
+        qpos = torch.as_tensor(self.backend.model.qpos0, dtype=torch.float32, device=self.device).clone()
+        qpos[self.layout.qpos.flatten()] = self.task.q_ref[0].flatten()
+        if self.layout.obj is not None:
+            qpos[self.layout.obj_qpos] = self.task.obj[0]
+        return qpos
+
+    def read(self) -> State:
+        b, L = self.backend, self.layout
+        qpos, qvel, sens = b.qpos.float(), b.qvel.float(), b.sensordata.float()
+        obj = qpos[:, L.obj_qpos]
+        con = sens[:, L.contacts]  # (B, 2, N, K, 7)
+        return State(
+            q=qpos[:, L.qpos],
+            qd=qvel[:, L.qvel],
+            q_act=qpos[:, L.act_qpos],
+            obj=obj,
+            obj_vel=qvel[:, L.obj_qvel],
+            keypoints=sens[:, L.keypoints],
+            wrist=sens[:, L.wrist],
+            contact_valid=con[..., 0] > 0,
+            contact_pos=O.to_object_frame(con[..., 4:7], obj),
+            contact_force=con[..., 1:4].norm(dim=-1),
+        )
+
+    def set_gains(self, gains: Gains) -> None:
+        self.gains = gains
+
+    def set_gravity(self, gravity: torch.Tensor) -> None:
+        self.gravity = torch.as_tensor(gravity, dtype=torch.float32, device=self.device)
+        self.backend.set_gravity(self.gravity)
+
+    # ------------------------------------------------------------------------------------ the step
+    def reset(self, mask: torch.Tensor) -> None:
+        """Start new episodes in the worlds of `mask` (B,) bool; others are untouched."""
+        b = self.backend
+        qpos = self._init_qpos.to(b.qpos.dtype).expand(self.num_envs, -1)
+        b.reset(mask, qpos, torch.zeros_like(b.qvel))
+        if self.layout.contacts is not None:  # acceleration-stage sensors are not refreshed by a reset
+            idx = self.layout.contacts.flatten()
+            b.sensordata[:, idx] = torch.where(mask[:, None], 0.0, b.sensordata[:, idx])
+        m = mask[:, None, None]
+        self.targets = torch.where(m, self.task.q_ref_act[0], self.targets)
+        self.t = torch.where(mask, 0, self.t)
+        self.ep_sums = torch.where(mask[:, None], 0.0, self.ep_sums)
+
+    def _apply(self, action: torch.Tensor) -> None:
+        b, L, B = self.backend, self.layout, self.num_envs
+        nxt = (self.t + 1).clamp(max=self.T - 1)
+        self.targets = self.actions.targets(action.view(B, 2, -1), self.task.q_ref_act[nxt])
+        b.ctrl[:, L.ctrl.flatten()] = self.targets.flatten(1).to(b.ctrl.dtype)
+        f = pd_forces(
+            b.qpos.float(),
+            b.qvel.float(),
+            self.task.obj[nxt],
+            self.task.obj_vel[nxt],
+            self.gains,
+            L.obj,
+            self._max_accel,
+        )
+        b.qfrc_applied[:, L.obj_qvel] = f.to(b.qfrc_applied.dtype)
+        g = gravity_compensation(self.gravity, self.gains.strength, L.obj)
+        b.xfrc_applied[:, L.obj_bodies, :3] = g.to(b.xfrc_applied.dtype)
+
+    def reward_terms(self, s: State, action: torch.Tensor) -> dict[str, torch.Tensor]:
+        c, t = self.rewards, self.t.clamp(max=self.T - 1)
+        tgt = self.task.obj[t]
+        terms = R.task_terms(s.obj[:, :3], s.obj[:, 3:7], s.obj[:, 7], tgt[:, :3], tgt[:, 3:7], tgt[:, 7], c.task_betas)
+        terms["imitation"] = R.imitation(s.keypoints.flatten(1, 2), self.task.kp_ref[t].flatten(1, 2), c.imitation_beta)
+        terms["bc"] = R.behaviour_cloning(s.q.flatten(1), self.task.q_ref[t].flatten(1), c.bc_beta)
+        terms["contact"] = R.contact(
+            s.contact_pos,
+            s.contact_valid,
+            self.task.contact_pos[t],
+            self.task.contact_valid[t],
+            c.contact_beta,
+            c.contact_dmax,
+        )
+        terms["action"] = R.action_penalty(action)
+        terms["force"] = R.force_penalty(s.contact_force.flatten(1), c.force_threshold)
+        w = c.weights
+        terms["reward"] = (
+            sum(w.get(k, 0.0) * terms[k] for k in REWARD_TERMS)
+            - w.get("action", 0.0) * terms["action"]
+            - w.get("force", 0.0) * terms["force"]
+        )
+        return terms
+
+    def terminated(self, s: State, terms: dict[str, torch.Tensor], unstable: torch.Tensor) -> torch.Tensor:
+        c = self.terminations
+        fail = (s.obj[:, 2] < c.drop_below) | unstable
+        if c.early_task > 0:
+            check = (self.t >= c.early_grace) & (self.t % 5 == 0)
+            fail |= check & (self.ep_sums[:, 0] < c.early_task * self.t)
+        if self.maniptrans_eps is not None:
+            e_finger, e_pos, e_rot = self.maniptrans_eps
+            kp_err = (s.keypoints - self.task.kp_ref[self.t.clamp(max=self.T - 1)]).norm(dim=-1).mean((1, 2))
+            fail |= (kp_err > e_finger) | (terms["err_pos"] > e_pos) | (terms["err_rot"] > e_rot)
+        return fail
+
+    def step(self, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, dict]:
+        """action (B, 2A) -> observation (B, O), reward (B,), done (B,), info (tensors)."""
+        action = action.to(self.device, torch.float32)
+        self._apply(action)
+        self.backend.step()
+        self.t = self.t + 1
+        s = self.read()
+        unstable = self.backend.unstable()
+        terms = self.reward_terms(s, action)
+        reward = torch.where(unstable, -1.0, torch.nan_to_num(terms["reward"], nan=-1.0))
+        self.ep_sums += torch.stack([terms[k] for k in REWARD_TERMS], dim=-1).nan_to_num(0.0)
+        failed = self.terminated(s, terms, unstable)
+        done = failed | (self.t >= self.T - 1)
+        info = {k: v for k, v in terms.items() if k != "reward"}
+        info.update(
+            done=done,
+            failed=failed,
+            unstable=unstable,
+            length=self.t.clone(),
+            episode=self.ep_sums / max(1, self.T - 1),
+        )
+        self.reset(done)
+        return self.observe(), reward, done, info
+
+    def observe(self, s: State | None = None) -> torch.Tensor:
+        s = s or self.read()
+        t = self.t.clamp(max=self.T - 1)
+        nxt = (self.t + 1).clamp(max=self.T - 1)
+        tips = torch.stack([s.keypoints[:, i, self._tips[i]] for i in range(2)], dim=1)  # (B, 2, nt, 3)
+        parts = [
+            O.hand_terms(
+                s.q, s.qd, s.q_act, self.targets, self._lower, self._upper, s.keypoints, s.wrist, s.obj, self.scales
+            ),
+            O.object_terms(s.obj, s.obj_vel, self.task.obj[nxt], self.scales),
+            (2.0 * t.float() / max(1, self.T - 1) - 1.0)[:, None],
+            O.tip_distances(tips, s.obj, self.task.probe_points),
+            (s.contact_force * self.scales.force).flatten(1),
+        ]
+        return O.finalize(parts, self.scales.clip)
+
+
+def compile_scene(hand: HandModel, object_xml, sim_cfg) -> tuple[mujoco.MjModel, SceneLayout]:
+    """Scene with the environment's sensors, compiled, and its layout."""
+    from src.sim.layout import add_sensors
+    from src.sim.scene import build_scene
+
+    scene = build_scene(hand, object_xml, sim_cfg)
+    add_sensors(scene)
+    model = scene.compile()
+    return model, SceneLayout.from_model(model, hand)

@@ -1,0 +1,121 @@
+"""The batched environment on the CPU backend: virtual controllers, resets, NaN handling, warp agreement."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget, write_box_object
+
+from src import artifacts
+from src.rl.actions import ActionMap
+from src.rl.curriculum import Gains
+from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig, compile_scene
+from src.rl.task import TaskData
+from src.sim.backends import make_backend
+from src.sim.handmodel import load_hand
+
+T = 60
+WEIGHTS = {"task": 1.0, "imitation": 0.3, "bc": 0.3, "contact": 3.0, "action": 0.01, "force": 0.1}
+
+
+@pytest.fixture(scope="module")
+def world(tmp_path_factory):
+    from hydra import compose, initialize_config_dir
+
+    from src.entry import CONF_DIR
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="config")
+    tmp = tmp_path_factory.mktemp("env")
+    hand = load_hand(cfg.hand)
+    obj = write_box_object(tmp / "obj")
+    model, layout = compile_scene(hand, obj, cfg.sim)
+    return {"cfg": cfg, "hand": hand, "obj": obj, "model": model, "layout": layout, "tmp": tmp}
+
+
+def make_env(world, B=8, backend="cpu", **traj):
+    tmp, hand, model = world["tmp"], world["hand"], world["model"]
+    name = "-".join(f"{k}{v}" for k, v in sorted(traj.items())) or "default"
+    demo = artifacts.load(demo_artifact(tmp / f"demo-{name}.npz", world["obj"].parent, T, **traj), "demo")
+    ret = artifacts.load(rest_retarget(tmp / "ret.npz", hand, model, T), "retarget")
+    con = artifacts.load(empty_contacts(tmp / "con.npz", hand, T), "contacts")
+    be = make_backend(model, B, backend, substeps=2)
+    task = TaskData.from_artifacts(demo, ret, con, hand, 1 / 60, be.device)
+    actions = ActionMap.build(hand, task.q_ref_act, "hybrid", 0.1, 1.0, (0.2, 0.5))
+    return BimanualEnv(be, world["layout"], hand, task, actions, RewardConfig(WEIGHTS), TerminationConfig())
+
+
+def gains(B, kp):
+    return Gains(torch.full((B, 7), kp), torch.full((B, 7), 2 * math.sqrt(kp)), torch.full((B, 1), kp / 400.0))
+
+
+def test_high_gains_track_the_demo(world):
+    env = make_env(world)
+    env.set_gains(gains(env.num_envs, 400.0))
+    task = []
+    for _ in range(T - 1):
+        _, reward, done, info = env.step(torch.zeros(env.num_envs, env.act_dim))
+        task.append(info["task"])
+    task = torch.stack(task)
+    assert task.mean() > 0.9 and task.min() > 0.85
+    assert done.all() and not info["failed"].any()  # the clip ended, nothing failed
+
+
+def test_zero_gains_object_falls(world):
+    env = make_env(world, lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)  # demo holds it 10 cm up
+    env.set_gains(gains(env.num_envs, 0.0))
+    z0 = env.read().obj[:, 2].clone()
+    for _ in range(30):
+        env.step(torch.zeros(env.num_envs, env.act_dim))
+    dz = z0 - env.read().obj[:, 2]
+    assert (dz > 0.08).all(), dz  # fell onto the support
+    env.set_gains(gains(env.num_envs, 400.0))
+    env.reset(torch.ones(env.num_envs, dtype=torch.bool))
+    for _ in range(30):
+        env.step(torch.zeros(env.num_envs, env.act_dim))
+    assert ((env.read().obj[:, 2] - z0).abs() < 0.01).all()  # held in the air
+
+
+def test_reset_subset_leaves_others_untouched(world):
+    env = make_env(world)
+    g = torch.Generator().manual_seed(0)
+    for _ in range(5):
+        env.step(torch.rand(env.num_envs, env.act_dim, generator=g) * 2 - 1)
+    before = env.backend.qpos.clone()
+    t_before = env.t.clone()
+    mask = torch.arange(env.num_envs) % 2 == 0
+    env.reset(mask)
+    after = env.backend.qpos
+    assert torch.equal(after[~mask], before[~mask]) and torch.equal(env.t[~mask], t_before[~mask])
+    init = env._init_qpos.to(after.dtype)
+    assert torch.allclose(after[mask], init.expand(int(mask.sum()), -1)) and (env.t[mask] == 0).all()
+
+
+def test_nan_world_is_reset_and_counted(world):
+    env = make_env(world)
+    env.step(torch.zeros(env.num_envs, env.act_dim))
+    env.backend.qvel[1] = float("nan")
+    obs, reward, done, info = env.step(torch.zeros(env.num_envs, env.act_dim))
+    assert info["unstable"][1] and done[1] and reward[1] == -1.0
+    assert not info["unstable"][[0, 2, 3]].any() and not done[[0, 2, 3]].any()
+    assert torch.isfinite(env.backend.qpos).all() and torch.isfinite(obs).all()
+    assert env.t[1] == 0
+
+
+@pytest.mark.slow
+def test_warp_cpu_device_agrees_with_c_mujoco(world):
+    pytest.importorskip("mujoco_warp")
+    envs = [make_env(world, B=2, backend=b) for b in ("cpu", "warp")]
+    for e in envs:
+        e.set_gains(gains(2, 400.0))
+    g = torch.Generator().manual_seed(0)
+    for _ in range(10):
+        a = torch.rand(2, envs[0].act_dim, generator=g) * 2 - 1
+        for e in envs:
+            e.step(a)
+    q_cpu, q_warp = (e.backend.qpos.double() for e in envs)
+    assert (q_cpu - q_warp).abs().max() < 2e-3
+    s_cpu, s_warp = (e.read() for e in envs)
+    assert (s_cpu.keypoints - s_warp.keypoints).abs().max() < 2e-3
