@@ -92,7 +92,10 @@ def rest_retarget(path: Path, hand: HandModel, model: mujoco.MjModel, T: int) ->
     mujoco.mj_kinematics(model, data)
     for sm in hand.sides:
         s = sm.side
-        site = lambda n: data.site_xpos[model.site(f"{s}/{n}").id].astype(np.float32)  # noqa: E731
+
+        def site(n: str, s: str = s) -> np.ndarray:
+            return data.site_xpos[model.site(f"{s}/{n}").id].astype(np.float32)
+
         kp = np.stack([site(n) for n in sm.keypoint_sites])
         wid = model.site(f"{s}/{sm.wrist_site}").id
         wq = np.zeros(4)
