@@ -65,8 +65,14 @@ def _in_multirun() -> bool:
     return HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
 
 
-def stage_main(name: str, description: str) -> Callable[[Callable[[DictConfig], object]], Callable[[], None]]:
-    """Make `task` the Hydra main of stage `name`; its return value (a path) is printed last."""
+def stage_main(
+    name: str, description: str, positional: str | None = None, aliases: dict[str, str] | None = None
+) -> Callable[[Callable[[DictConfig], object]], Callable[[], None]]:
+    """Make `task` the Hydra main of stage `name`; its return value (a path) is printed last.
+
+    `positional`: a config key that takes the first bare command-line argument, e.g. `eval.target` for
+    `python -m src.eval.evaluate <run dir>`. `aliases`: short option names, e.g. {"steps": "bench.steps"}.
+    """
 
     def deco(task: Callable[[DictConfig], object]) -> Callable[[], None]:
         @functools.wraps(task)
@@ -88,6 +94,11 @@ def stage_main(name: str, description: str) -> Callable[[Callable[[DictConfig], 
 
         def main() -> None:
             argv = sys.argv[1:]
+            bare = [a for a in argv if "=" not in a and not a.startswith("-")]
+            if positional and bare:
+                argv = [a for a in argv if a != bare[0]] + [f"{positional}={bare[0]}"]
+            for short, full in (aliases or {}).items():
+                argv = [full + a[len(short) :] if a.startswith(short + "=") else a for a in argv]
             if "--help" in argv or "-h" in argv:
                 print(f"{name}: {description}\n")
             else:

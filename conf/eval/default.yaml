@@ -1,1 +1,8 @@
+# ADD-AUC evaluation (src/eval/metrics.py): virtual controllers off, nominal gravity and friction.
 name: default
+episodes: 20             # deterministic rollouts per checkpoint (paper: 20)
+checkpoint: best         # best | last
+tau_max: 0.10            # m, upper end of the ADD thresholds
+thresholds: 101          # points of the stored success curve
+target: null             # run directory or checkpoint to evaluate (the positional argument); null: run.dir
+sweep_dir: null          # heatmap: folder searched for eval artifacts (the positional argument); null: paths.outputs

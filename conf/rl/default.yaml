@@ -1,3 +1,25 @@
-# PPO defaults. Sizes follow the machine: GPU values first, CPU values second (${if_cuda:gpu,cpu}).
+# PPO (src/rl/ppo.py) with the reference's network and losses; sizes follow the machine:
+# ${if_cuda:<gpu>,<cpu>} resolves to the first value when CUDA is visible.
 name: default
 num_envs: ${if_cuda:8192,32}
+horizon: 16                  # steps per world per iteration (reference)
+max_iterations: ${if_cuda:2000,60}
+max_minutes: ${if_cuda:60,12}  # wall-clock budget; training stops at whichever comes first
+eval_every: ${if_cuda:50,20}   # iterations between ADD-AUC evaluations (0: only at the end)
+checkpoint_every: 10
+ppo:
+  hidden: [512, 512, 256, 128]
+  lr: 3.0e-4
+  kl_target: 0.008
+  gamma: 0.99
+  lmbda: 0.95
+  clip: 0.2
+  entropy: 0.0
+  critic_coef: 2.0
+  epochs: 5
+  minibatches: 4
+  max_grad_norm: 1.0
+  init_log_std: -1.0
+  bounds_coef: 1.0e-4
+  normalize_obs: true
+  normalize_reward: true

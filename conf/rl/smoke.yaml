@@ -1,3 +1,16 @@
 # A handful of worlds and iterations: finishes on the CPU in under 2 minutes for any method.
+defaults:
+  - default
+  - _self_
+
 name: smoke
-num_envs: 8
+num_envs: 4
+horizon: 8
+max_iterations: 3
+max_minutes: 2
+eval_every: 0
+checkpoint_every: 1
+ppo:
+  hidden: [64, 64]
+  epochs: 2
+  minibatches: 2

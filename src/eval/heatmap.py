@@ -1,13 +1,162 @@
-"""Entry `python -m src.eval.heatmap`: the hand x clip ADD-AUC heatmap of every eval result."""
+"""Entry `python -m src.eval.heatmap [dir]`: every eval artifact under `dir` (default: outputs/) summarised
+as the hand x clip ADD-AUC heatmap (one panel per method), a grouped bar chart of methods per clip, and the
+same numbers as Markdown and CSV tables (mean and std over seeds). Cells without a run say so.
+The last line printed is the heatmap PNG.
+"""
 
+from __future__ import annotations
+
+import csv
+import itertools
+import logging
+import math
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
 from omegaconf import DictConfig
 
-from src.entry import NotBuiltError, stage_main
+from src import artifacts
+from src.artifacts import ArtifactError
+from src.entry import StageError, stage_main
+
+log = logging.getLogger("heatmap")
+PREFERENCE = ("best", "kinematic", "last")  # which eval of a run counts, in order
 
 
-@stage_main("heatmap", "collect eval results and draw the hand x clip ADD-AUC heatmap and tables")
-def main(cfg: DictConfig) -> None:
-    raise NotBuiltError("the heatmap is not built yet (issue 8)")
+def collect(root: Path) -> list[dict]:
+    """One record per run directory: method, hand, clip, seed and the ADD-AUC of its preferred eval."""
+    per_run: dict[str, dict] = {}
+    for path in sorted(root.rglob("*-eval.npz")):
+        try:
+            art = artifacts.load(path, "eval")
+        except ArtifactError as e:
+            log.warning("skipping %s", e)
+            continue
+        m = art.meta
+        rank = PREFERENCE.index(path.stem[:-5]) if path.stem[:-5] in PREFERENCE else len(PREFERENCE)
+        key = m.get("run_dir") or str(path.parent.parent)
+        if key not in per_run or rank < per_run[key]["rank"]:
+            per_run[key] = {
+                "method": m["method"],
+                "hand": m["hand"],
+                "clip": m["clip"],
+                "seed": m["seed"],
+                "add_auc": float(art["add_auc"].mean()),
+                "rank": rank,
+                "path": str(path),
+                "iteration": m.get("iteration"),
+                "train_wall_s": m.get("train_wall_s"),
+            }
+    return list(per_run.values())
+
+
+def summarise(records: list[dict]) -> tuple[list[str], list[str], list[str], dict]:
+    """Sorted methods, hands, clips and {(method, hand, clip): (mean, std, n_seeds)}."""
+    groups: dict[tuple, list[float]] = defaultdict(list)
+    for r in records:
+        groups[(r["method"], r["hand"], r["clip"])].append(r["add_auc"])
+    order = ["ours", "task_aux", "objdex", "maniptrans", "kinematic"]
+    methods = sorted({k[0] for k in groups}, key=lambda m: (order.index(m) if m in order else 99, m))
+    hands = sorted({k[1] for k in groups})
+    clips = sorted({k[2] for k in groups})
+    cells = {k: (float(np.mean(v)), float(np.std(v)), len(v)) for k, v in groups.items()}
+    return methods, hands, clips, cells
+
+
+def write_tables(out: Path, methods, hands, clips, cells) -> tuple[Path, Path]:
+    md, cs = out / "results.md", out / "results.csv"
+    lines = ["| method | hand | " + " | ".join(clips) + " |", "|---|---|" + "---|" * len(clips)]
+    for m, h in itertools.product(methods, hands):
+        row = []
+        for c in clips:
+            v = cells.get((m, h, c))
+            row.append(f"{v[0]:.3f} +- {v[1]:.3f} (n={v[2]})" if v else "not run")
+        lines.append(f"| {m} | {h} | " + " | ".join(row) + " |")
+    md.write_text("ADD-AUC, mean +- std over seeds (n = seeds).\n\n" + "\n".join(lines) + "\n")
+    with cs.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["method", "hand", "clip", "add_auc_mean", "add_auc_std", "seeds"])
+        for m, h, c in itertools.product(methods, hands, clips):
+            v = cells.get((m, h, c))
+            w.writerow([m, h, c, *(f"{x:.4f}" for x in v[:2]), v[2]] if v else [m, h, c, "", "", 0])
+    return md, cs
+
+
+def draw(out: Path, methods, hands, clips, cells) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(
+        1, len(methods), figsize=(1.6 + 1.3 * len(clips) * len(methods), 1.2 + 0.55 * len(hands)), squeeze=False
+    )
+    cmap = plt.get_cmap("viridis").copy()
+    cmap.set_bad("lightgrey")
+    for ax, m in zip(axes[0], methods, strict=True):
+        grid = np.array([[cells.get((m, h, c), (math.nan,))[0] for c in clips] for h in hands])
+        im = ax.imshow(np.ma.masked_invalid(grid), vmin=0, vmax=1, cmap=cmap, aspect="auto")
+        for (i, j), v in np.ndenumerate(grid):
+            ax.text(
+                j,
+                i,
+                "not run" if math.isnan(v) else f"{v:.2f}",
+                ha="center",
+                va="center",
+                fontsize=8,
+                color="black" if math.isnan(v) or v > 0.6 else "white",
+            )
+        ax.set_xticks(range(len(clips)), clips, rotation=30, ha="right", fontsize=8)
+        ax.set_yticks(range(len(hands)), hands if ax is axes[0][0] else [""] * len(hands), fontsize=8)
+        ax.set_title(m, fontsize=10)
+    fig.colorbar(im, ax=axes[0].tolist(), label="ADD-AUC", shrink=0.8)
+    heat = out / "heatmap.png"
+    fig.savefig(heat, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(1.5 + 1.2 * len(clips), 3.2))
+    width = 0.8 / max(1, len(methods))
+    for k, m in enumerate(methods):
+        means, stds = [], []
+        for c in clips:
+            vals = [cells[(m, h, c)][0] for h in hands if (m, h, c) in cells]
+            means.append(np.mean(vals) if vals else 0.0)
+            stds.append(np.std(vals) if vals else 0.0)
+        ax.bar(np.arange(len(clips)) + k * width, means, width, yerr=stds, label=m, capsize=2)
+    ax.set_xticks(np.arange(len(clips)) + width * (len(methods) - 1) / 2, clips, rotation=20, ha="right")
+    ax.set_ylim(0, 1)
+    ax.set_ylabel("ADD-AUC (mean over hands)")
+    ax.legend(fontsize=7, ncol=min(5, len(methods)))
+    fig.savefig(out / "bars.png", dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    return heat
+
+
+def heatmap(root: Path, out: Path) -> Path:
+    records = collect(root)
+    if not records:
+        raise StageError(f"{root}: no eval artifacts found (*-eval.npz); run python -m src.eval.evaluate first")
+    out.mkdir(parents=True, exist_ok=True)
+    methods, hands, clips, cells = summarise(records)
+    md, cs = write_tables(out, methods, hands, clips, cells)
+    log.info(
+        "%d runs, %d methods x %d hands x %d clips; tables %s %s",
+        len(records),
+        len(methods),
+        len(hands),
+        len(clips),
+        md,
+        cs,
+    )
+    return draw(out, methods, hands, clips, cells)
+
+
+@stage_main("heatmap", "collect eval results and draw the hand x clip ADD-AUC heatmap and tables", "eval.sweep_dir")
+def main(cfg: DictConfig) -> Path:
+    root = Path(cfg.eval.sweep_dir) if cfg.eval.sweep_dir else Path(cfg.paths.outputs)
+    out = root / "figures" if cfg.eval.sweep_dir else Path(cfg.paths.outputs) / "figures"
+    return heatmap(root, out)
 
 
 if __name__ == "__main__":

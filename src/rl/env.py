@@ -221,6 +221,7 @@ class BimanualEnv:
             unstable=unstable,
             length=self.t.clone(),
             episode=self.ep_sums / max(1, self.T - 1),
+            obj=s.obj,
         )
         self.reset(done)
         return self.observe(), reward, done, info
@@ -251,3 +252,65 @@ def compile_scene(hand: HandModel, object_xml, sim_cfg) -> tuple[mujoco.MjModel,
     add_sensors(scene)
     model = scene.compile()
     return model, SceneLayout.from_model(model, hand)
+
+
+def env_settings(cfg) -> dict:
+    """The environment part of the config with the method's overrides merged in, as plain containers."""
+    from omegaconf import OmegaConf
+
+    merged = OmegaConf.merge(cfg.env, {k: cfg.method[k] for k in ("actions", "rewards") if k in cfg.method})
+    return OmegaConf.to_container(merged, resolve=True)
+
+
+def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> BimanualEnv:
+    """Build the environment of (cfg.hand, cfg.clip) with `num_envs` worlds, making missing artifacts."""
+    from pathlib import Path
+
+    from src import artifacts
+    from src.contact import ensure_contacts
+    from src.data.prepare import prepare_demo
+    from src.retarget import ensure_retarget
+    from src.sim.backends import make_backend, resolve_backend
+    from src.sim.handmodel import load_hand
+
+    e = env_settings(cfg)
+    demo = artifacts.load(prepare_demo(cfg), "demo")
+    retarget = artifacts.load(ensure_retarget(cfg), "retarget")
+    contacts = artifacts.load(ensure_contacts(cfg), "contacts")
+    hand = load_hand(cfg.hand)
+    model, layout = compile_scene(hand, Path(demo.meta["object_asset"]) / "object.xml", cfg.sim)
+    backend_name = resolve_backend(cfg.sim.backend)
+    dev = torch.device(device) if device is not None else resolve_device(cfg.device)
+    backend = make_backend(
+        model, num_envs, backend_name, substeps=cfg.sim.substeps, device=str(dev) if backend_name == "warp" else None
+    )
+    dt = cfg.sim.timestep * cfg.sim.substeps
+    task = TaskData.from_artifacts(demo, retarget, contacts, hand, dt, backend.device, e["probe_points"])
+    a = e["actions"]
+    actions = ActionMap.build(
+        hand, task.q_ref_act, a["mode"], a["wrist_trans_scale"], a["wrist_rot_scale"], tuple(a["wide_margin"])
+    )
+    r = e["rewards"]
+    rewards = RewardConfig(
+        weights=dict(r["weights"]),
+        task_betas=tuple(r["task_betas"]),
+        imitation_beta=r["imitation_beta"],
+        bc_beta=r["bc_beta"],
+        contact_beta=r["contact_beta"],
+        contact_dmax=r["contact_dmax"],
+        force_threshold=r["force_threshold"],
+    )
+    support_top = float(cfg.sim.scene.support.top)
+    terms = TerminationConfig(
+        drop_below=support_top - e["terminations"]["drop_below"], early_task=e["terminations"]["early_task"]
+    )
+    return BimanualEnv(
+        backend, layout, hand, task, actions, rewards, terms, O.ObsScales(**e["observations"]), tuple(e["max_accel"])
+    )
+
+
+def resolve_device(name: str) -> torch.device:
+    """`device: auto` -> cuda when available, else cpu."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(name)

@@ -87,7 +87,7 @@ class ReturnNorm(nn.Module):
         super().__init__()
         self.gamma, self.enabled = gamma, enabled
         self.stats = RunningNorm(1)
-        self.register_buffer("ret", torch.zeros(num_envs))
+        self.register_buffer("ret", torch.zeros(num_envs), persistent=False)  # per env: not checkpointed
 
     @torch.no_grad()
     def forward(self, reward: torch.Tensor, done: torch.Tensor) -> torch.Tensor:

@@ -1,20 +1,294 @@
-"""Entry `python -m src.rl.train`: learn a bimanual policy for one (hand, clip, method, seed)."""
+"""Entry `python -m src.rl.train`: learn a bimanual policy for one (hand, clip, method, seed).
 
-from omegaconf import DictConfig
+The loop, written out: collect `horizon` steps from every world -> PPO update (TorchRL GAE + clipped loss)
+-> curriculum update -> log -> checkpoint -> (every `eval_every` iterations) ADD-AUC evaluation. It stops
+at `rl.max_iterations` or `rl.max_minutes`, then evaluates the best checkpoint (src/eval/evaluate.py).
+Re-running the same command continues an interrupted run from its `last.pt` (same iteration, curriculum
+and optimiser state); a finished run is not trained again. The last stdout line is the run directory.
+"""
 
-from src.entry import NotBuiltError, stage_main
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections import deque
+from pathlib import Path
+
+import torch
+from omegaconf import DictConfig, OmegaConf
+
+from src.entry import StageError, stage_main
+from src.rl import checkpoint as ckpt
+from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum
+from src.rl.env import BimanualEnv, make_env
+from src.rl.logger import Logger
+from src.rl.ppo import PPO, PPOConfig
+from src.rl.rollout import collect, make_buffer
+
+log = logging.getLogger("train")
 
 
 def job_line(cfg: DictConfig) -> str:
     return f"job hand={cfg.hand.name} clip={cfg.clip.name} method={cfg.method.name} seed={cfg.seed}"
 
 
+def make_curriculum(method: DictConfig, max_iterations: int):
+    """The method's curriculum state machine, or None."""
+    c = OmegaConf.to_container(method.curriculum, resolve=True)
+    kind = c.pop("type")
+    if kind == "none":
+        return None
+    if kind == "virtual_controller":
+        c["hard_stop"] = int(c.pop("hard_stop_frac") * max_iterations)
+        return VirtualControllerCurriculum(**c)
+    if kind == "maniptrans":
+        interval = max(1, int(c.pop("interval_frac") * max_iterations))
+        final = max(interval, int(c.pop("final_frac") * max_iterations))
+        return ManipTransSchedule(final_iter=final, interval=interval, **{k: tuple(v) for k, v in c.items()})
+    raise StageError(f"method.curriculum.type '{kind}' is not one of none, virtual_controller, maniptrans")
+
+
+def apply_curriculum(curriculum, env: BimanualEnv, iteration: int, generator: torch.Generator) -> dict[str, float]:
+    """Push the curriculum's current settings into the environment; return them for the log."""
+    if isinstance(curriculum, VirtualControllerCurriculum):
+        env.set_gains(curriculum.sample(env.num_envs, env.device, generator))
+        return {"kp": curriculum.kp, "kv": curriculum.kv}
+    if isinstance(curriculum, ManipTransSchedule):
+        v = curriculum.values(iteration)
+        env.set_gravity(torch.tensor([0.0, 0.0, -v["gravity"]]))
+        env.backend.set_friction_scale(v["friction"])
+        env.maniptrans_eps = (v["eps_finger"], v["eps_pos"], v["eps_rot"])
+        return {"gravity": v["gravity"], "friction": v["friction"]}
+    return {}
+
+
+def finished_episodes(infos: list[dict]) -> dict[str, torch.Tensor]:
+    """Per finished episode in this rollout: per-step mean reward terms (E, 4), length (E,), failed (E,)."""
+    done = torch.stack([i["done"] for i in infos])  # (H, N)
+    return {
+        "episode": torch.stack([i["episode"] for i in infos])[done].cpu(),
+        "length": torch.stack([i["length"] for i in infos])[done].cpu(),
+        "failed": torch.stack([i["failed"] for i in infos])[done].cpu(),
+        "unstable": torch.stack([i["unstable"] for i in infos]).sum().item(),
+    }
+
+
+def step_means(infos: list[dict], keys: tuple[str, ...]) -> dict[str, float]:
+    return {k: torch.stack([i[k] for i in infos]).float().mean().item() for k in keys}
+
+
+class Trainer:
+    """Holds the pieces of one run; `run()` is the loop."""
+
+    def __init__(self, cfg: DictConfig, run_dir: Path):
+        self.cfg, self.run_dir = cfg, run_dir
+        ckpt.seed_everything(int(cfg.seed))
+        self.env = make_env(cfg, int(cfg.rl.num_envs))
+        self.ppo = PPO(
+            self.env.obs_dim, self.env.act_dim, self.env.num_envs, PPOConfig.from_dict(cfg.rl.ppo), self.env.device
+        )
+        self.curriculum = make_curriculum(cfg.method, int(cfg.rl.max_iterations))
+        self.gen = torch.Generator().manual_seed(int(cfg.seed))
+        self.iteration, self.env_steps, self.wall = 0, 0, 0.0
+        self.best, self.recent_task = -math.inf, deque(maxlen=100)
+        self.eval_env: BimanualEnv | None = None
+        self.finished = False
+
+    # ------------------------------------------------------------------------ checkpoints
+    def state(self) -> dict:
+        return {
+            "ppo": self.ppo.state_dict(),
+            "iteration": self.iteration,
+            "env_steps": self.env_steps,
+            "wall": self.wall,
+            "best": self.best,
+            "recent_task": list(self.recent_task),
+            "finished": self.finished,
+            "curriculum": self.curriculum.state_dict() if self.curriculum is not None else None,
+            "rng": ckpt.rng_state(),
+            "generator": self.gen.get_state(),
+            "config": OmegaConf.to_container(self.cfg, resolve=True),
+            "obs_dim": self.env.obs_dim,
+            "act_dim": self.env.act_dim,
+        }
+
+    def restore(self, s: dict) -> None:
+        self.ppo.load_state_dict(s["ppo"])
+        self.iteration, self.env_steps, self.wall = s["iteration"], s["env_steps"], s["wall"]
+        self.best, self.finished = s["best"], s["finished"]
+        self.recent_task.extend(s["recent_task"])
+        if self.curriculum is not None:
+            self.curriculum.load_state_dict(s["curriculum"])
+        ckpt.set_rng_state(s["rng"])
+        self.gen.set_state(s["generator"])
+
+    def save(self, name: str) -> None:
+        ckpt.save(self.run_dir / f"{name}.pt", self.state())
+
+    # ----------------------------------------------------------------------------- the loop
+    def run(self) -> None:
+        cfg, env = self.cfg, self.env
+        logger = Logger(self.run_dir, cfg.logger, resume_from=self.iteration if self.iteration else None)
+        settings = apply_curriculum(self.curriculum, env, self.iteration, self.gen)
+        buffer, obs = make_buffer(env, int(cfg.rl.horizon)), env.observe()
+        start, budget = time.perf_counter() - self.wall, 60.0 * float(cfg.rl.max_minutes)
+        log.info(
+            "training %s: %d worlds, obs %d, actions %d, from iteration %d",
+            self.run_dir,
+            env.num_envs,
+            env.obs_dim,
+            env.act_dim,
+            self.iteration,
+        )
+        while self.iteration < int(cfg.rl.max_iterations) and time.perf_counter() - start < budget:
+            t0 = time.perf_counter()
+            obs, infos = collect(env, self.ppo.act, buffer, obs, self.ppo.return_norm)
+            t1 = time.perf_counter()
+            update = self.ppo.update(buffer)
+            t2 = time.perf_counter()
+            if not all(math.isfinite(v) for v in update.values()):
+                raise StageError(f"iteration {self.iteration}: non-finite PPO losses {update}; stopping (see log.csv)")
+            self.iteration += 1
+            self.env_steps += env.num_envs * int(cfg.rl.horizon)
+            row = self._bookkeeping(infos, update, settings)
+            settings = row["settings"]
+            row.update(
+                iteration=self.iteration,
+                env_steps=self.env_steps,
+                wall_s=time.perf_counter() - start,
+                env_steps_per_s=env.num_envs * int(cfg.rl.horizon) / (t1 - t0),
+                time_collect_s=t1 - t0,
+                time_update_s=t2 - t1,
+                **settings,
+            )
+            self.wall = time.perf_counter() - start
+            every = int(cfg.rl.eval_every)
+            if every and self.iteration % every == 0:
+                row["add_auc"], row["add_auc_std"] = self.evaluate()
+            logger.log(row)
+            if self.iteration % int(cfg.rl.checkpoint_every) == 0:
+                self.save("last")
+        self.finished = self.iteration >= int(cfg.rl.max_iterations) or time.perf_counter() - start >= budget
+        self.save("last")
+        if not (self.run_dir / "best.pt").exists():
+            self.save("best")
+        logger.close()
+        self._write_policy_artifact()
+
+    def _bookkeeping(self, infos: list[dict], update: dict, settings: dict) -> dict:
+        row = step_means(infos, ("task", "imitation", "bc", "contact", "err_pos", "err_rot", "err_hinge"))
+        ep = finished_episodes(infos)
+        n = len(ep["length"])
+        row.update(
+            episodes=n,
+            unstable=ep["unstable"],
+            lr=update["lr"],
+            kl=update["kl"],
+            loss_actor=update["loss_actor"],
+            loss_critic=update["loss_critic"],
+            entropy=update["entropy"],
+        )
+        if n:
+            row.update(
+                episode_task=ep["episode"][:, 0].mean().item(),
+                episode_length=ep["length"].float().mean().item(),
+                failed=ep["failed"].float().mean().item(),
+            )
+            self.recent_task.extend(ep["episode"][:, 0].tolist())
+        c = self.curriculum
+        if isinstance(c, VirtualControllerCurriculum):
+            names = ("task", "imitation", "bc", "contact")
+            c.record({k: ep["episode"][:, i] for i, k in enumerate(names)}, ep["length"] + 1, self.env.T)
+        if c is not None and c.update(self.iteration):
+            settings = apply_curriculum(c, self.env, self.iteration, self.gen)
+            if isinstance(c, VirtualControllerCurriculum):  # the reference resets the best tracker on a change
+                self.best, self.recent_task = -math.inf, deque(maxlen=100)
+        if len(self.recent_task) >= min(20, self.recent_task.maxlen) and self._stable_for_best():
+            mean = sum(self.recent_task) / len(self.recent_task)
+            if mean > self.best:
+                self.best = mean
+                self.save("best")
+        row["settings"] = settings
+        return row
+
+    def _stable_for_best(self) -> bool:
+        """Best checkpoints are only meaningful once the object is free (curriculum over, or none)."""
+        c = self.curriculum
+        return not isinstance(c, VirtualControllerCurriculum) or not c.active
+
+    def evaluate(self) -> tuple[float, float]:
+        from src.eval.rollout import rollout, score
+
+        if self.eval_env is None:
+            self.eval_env = make_env(self.cfg, int(self.cfg.eval.episodes))
+        e = self.eval_env
+        achieved, alive = rollout(e, lambda o: self.ppo.act(o, deterministic=True)[0])
+        auc = score(achieved, alive, e.task.obj, e.task.part_points, float(self.cfg.eval.tau_max))["add_auc"]
+        return auc.mean().item(), auc.std(unbiased=False).item()
+
+    def _write_policy_artifact(self) -> None:
+        from src.artifacts import Provenance
+
+        n = self.ppo.obs_norm
+        ckpt.save_policy_artifact(
+            self.run_dir / "policy.npz",
+            n.mean,
+            n.var.sqrt(),
+            self.env.act_dim,
+            Provenance("train", OmegaConf.to_container(self.cfg, resolve=True)),
+            {"checkpoints": ["best.pt", "last.pt"], "iteration": self.iteration, "obs_dim": self.env.obs_dim},
+        )
+
+
+def prepare_run_dir(cfg: DictConfig, run_dir: Path) -> dict | None:
+    """Create the run directory with its resolved config; return a checkpoint to resume from, if any."""
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    last = run_dir / "last.pt"
+    state = None
+    if last.exists():
+        state = ckpt.load(last)
+        diff = ckpt.config_difference(state["config"], resolved)
+        if diff:
+            raise StageError(
+                f"{run_dir} holds a run with another config ({diff}); pick another run.tag=... or remove the directory"
+            )
+    run_dir.mkdir(parents=True, exist_ok=True)
+    OmegaConf.save(OmegaConf.create(resolved), run_dir / "config.yaml")
+    return state
+
+
+def train(cfg: DictConfig) -> Path:
+    run_dir = Path(cfg.run.dir)
+    state = prepare_run_dir(cfg, run_dir)
+    if not cfg.method.learn:
+        from src.eval.evaluate import evaluate_run
+
+        log.info("%s does not learn: evaluating the replay of the retargeted joints", cfg.method.name)
+        evaluate_run(cfg, run_dir, None)
+        return run_dir
+    trainer = Trainer(cfg, run_dir)
+    if state is not None:
+        trainer.restore(state)
+        log.info("resuming %s at iteration %d", run_dir, trainer.iteration)
+    if not trainer.finished:
+        trainer.run()
+    from src.eval.evaluate import evaluate_run
+
+    evaluate_run(cfg, run_dir, run_dir / f"{cfg.eval.checkpoint}.pt")
+    return run_dir
+
+
 @stage_main("train", "PPO with the virtual-object-controller curriculum (or a baseline method)")
-def main(cfg: DictConfig) -> None:
+def main(cfg: DictConfig) -> Path | None:
     if cfg.dry_run:
         print(job_line(cfg), flush=True)
         return None
-    raise NotBuiltError("training is not built yet (issue 7)")
+    run_dir = train(cfg)
+    print(
+        f"checkpoints: {run_dir}/best.pt, {run_dir}/last.pt; log: {run_dir}/log.csv; eval: {run_dir}/eval/", flush=True
+    )
+    return run_dir
 
 
 if __name__ == "__main__":

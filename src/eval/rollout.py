@@ -1,0 +1,67 @@
+"""Deterministic evaluation rollouts, shared by `src.eval.evaluate` and the evaluations during training.
+
+Every world runs one episode over the whole clip with the virtual controllers off, nominal gravity and
+friction and no early termination; a world that fails (object dropped, unstable) stops counting: its
+later frames are failures at every ADD threshold.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import torch
+
+from src.eval import metrics
+from src.rl.curriculum import Gains
+from src.rl.env import BimanualEnv
+
+
+def evaluation_mode(env: BimanualEnv) -> None:
+    """Virtual controllers off, nominal physics, no curriculum terminations."""
+    B, dev = env.num_envs, env.device
+    env.set_gains(Gains(torch.zeros(B, 7, device=dev), torch.zeros(B, 7, device=dev), torch.zeros(B, 1, device=dev)))
+    env.set_gravity(torch.tensor([0.0, 0.0, -9.81]))
+    env.backend.set_friction_scale(1.0)
+    env.maniptrans_eps = None
+    env.terminations = type(env.terminations)(drop_below=env.terminations.drop_below, early_task=0.0)
+
+
+@torch.no_grad()
+def rollout(
+    env: BimanualEnv, policy: Callable[[torch.Tensor], torch.Tensor] | None
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """One episode per world. Returns achieved object states (E, T, 8) and the alive mask (E, T)."""
+    evaluation_mode(env)
+    E, T = env.num_envs, env.T
+    env.reset(torch.ones(E, dtype=torch.bool, device=env.device))
+    achieved = torch.zeros(E, T, 8, device=env.device)
+    alive = torch.ones(E, T, dtype=torch.bool, device=env.device)
+    achieved[:, 0] = env.read().obj
+    obs = env.observe()
+    zeros = torch.zeros(E, env.act_dim, device=env.device)
+    for t in range(1, T):
+        action = policy(obs) if policy is not None else zeros
+        obs, _, _, info = env.step(action)
+        achieved[:, t] = info["obj"]
+        alive[:, t] = alive[:, t - 1] & ~info["failed"]
+    return achieved, alive
+
+
+def score(
+    achieved: torch.Tensor,
+    alive: torch.Tensor,
+    target: torch.Tensor,
+    part_points: torch.Tensor,
+    tau_max: float = metrics.TAU_MAX,
+    num_thresholds: int = 101,
+) -> dict[str, torch.Tensor]:
+    """Per-part ADD (E, T, N), success curves (E, S) and ADD-AUC per episode (E,)."""
+    add = metrics.add_per_part(achieved, target[None], part_points)
+    frame = metrics.frame_add(add, alive)
+    th = metrics.thresholds(num_thresholds, tau_max).to(achieved.device)
+    return {
+        "add": torch.where(alive[..., None], add, float("nan")),
+        "thresholds": th,
+        "success": metrics.success_curve(frame, th),
+        "add_auc": metrics.add_auc(frame, tau_max),
+    }

@@ -1,0 +1,114 @@
+"""Training checkpoints (`last.pt`, `best.pt`) and the run directory's bookkeeping.
+
+A checkpoint holds everything a resumed run needs to continue exactly where it stopped: the learner
+(networks, normalisers, optimiser, learning rate), the curriculum state, counters and RNG states, and the
+resolved config it was trained with. Writes are atomic. `policy.npz` (the `policy` artifact) carries the
+observation normaliser and action bounds for tools that only run the policy.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from src import artifacts
+from src.entry import StageError
+
+# Keys that may differ between an interrupted run and its continuation (budget and bookkeeping only).
+RESUMABLE_KEYS = (
+    "rl.max_iterations",
+    "rl.max_minutes",
+    "rl.eval_every",
+    "rl.checkpoint_every",
+    "logger",
+    "dry_run",
+    "eval",
+    "device",
+    "paths",
+)
+
+
+def save(path: Path, payload: dict[str, Any]) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.close(fd)
+    try:
+        torch.save(payload, tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load(path: Path, device: torch.device | str = "cpu") -> dict[str, Any]:
+    if not path.is_file():
+        raise StageError(f"{path}: no such checkpoint")
+    try:
+        return torch.load(path, map_location=device, weights_only=False)
+    except Exception as e:  # noqa: BLE001 - any unreadable file gets the same one-line answer
+        raise StageError(f"{path}: not a readable checkpoint ({type(e).__name__}: {e})") from None
+
+
+def rng_state() -> dict[str, Any]:
+    state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()}
+    if torch.cuda.is_available():
+        state["cuda"] = torch.cuda.get_rng_state_all()
+    return state
+
+
+def set_rng_state(state: dict[str, Any]) -> None:
+    torch.set_rng_state(state["torch"])
+    np.random.set_state(state["numpy"])
+    random.setstate(state["python"])
+    if "cuda" in state and torch.cuda.is_available():
+        torch.cuda.set_rng_state_all(state["cuda"])
+
+
+def seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+
+
+def _flatten(d: Any, prefix: str = "") -> dict[str, Any]:
+    if not isinstance(d, dict):
+        return {prefix: d}
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        out.update(_flatten(v, f"{prefix}.{k}" if prefix else str(k)))
+    return out
+
+
+def config_difference(stored: dict[str, Any], current: dict[str, Any]) -> str | None:
+    """The first setting (dotted key) in which two resolved configs differ, ignoring budget keys."""
+    a, b = _flatten(stored), _flatten(current)
+    for key in sorted(set(a) | set(b)):
+        if any(key == k or key.startswith(k + ".") for k in RESUMABLE_KEYS):
+            continue
+        if a.get(key) != b.get(key):
+            return f"{key}: {a.get(key)!r} in the run, {b.get(key)!r} now"
+    return None
+
+
+def save_policy_artifact(
+    path: Path,
+    obs_mean: torch.Tensor,
+    obs_std: torch.Tensor,
+    act_dim: int,
+    provenance: artifacts.Provenance,
+    meta: dict[str, Any],
+) -> Path:
+    arrays = {
+        "obs_mean": obs_mean.detach().cpu().float().numpy(),
+        "obs_std": obs_std.detach().cpu().float().numpy(),
+        "action_low": -np.ones(act_dim, np.float32),
+        "action_high": np.ones(act_dim, np.float32),
+    }
+    return artifacts.save(path, "policy", arrays, provenance, meta)

@@ -1,0 +1,118 @@
+"""One logger for training: a CSV row per iteration in the run directory, optional Weights & Biases
+(offline unless configured otherwise), and a progress line on the terminal (stderr, so the last line of
+stdout stays the run directory)."""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+COLUMNS = (
+    "iteration",
+    "env_steps",
+    "wall_s",
+    "env_steps_per_s",
+    "reward",
+    "task",
+    "imitation",
+    "bc",
+    "contact",
+    "err_pos",
+    "err_rot",
+    "err_hinge",
+    "episodes",
+    "episode_task",
+    "episode_length",
+    "failed",
+    "unstable",
+    "kp",
+    "kv",
+    "gravity",
+    "friction",
+    "add_auc",
+    "add_auc_std",
+    "lr",
+    "kl",
+    "loss_actor",
+    "loss_critic",
+    "entropy",
+    "time_collect_s",
+    "time_update_s",
+)
+
+
+class Logger:
+    def __init__(self, run_dir: Path, cfg: Any, resume_from: int | None = None):
+        self.path = run_dir / "log.csv"
+        self.print_every = int(cfg.get("print_every", 1))
+        if resume_from is not None and self.path.exists():
+            self._truncate(resume_from)
+        new = not self.path.exists()
+        self._file = self.path.open("a", newline="")
+        self._csv = csv.DictWriter(self._file, fieldnames=COLUMNS, extrasaction="ignore")
+        if new:
+            self._csv.writeheader()
+        self._wandb = None
+        if cfg.name == "wandb":
+            import wandb
+
+            self._wandb = wandb.init(
+                project=cfg.project,
+                mode=cfg.mode,
+                dir=str(run_dir),
+                name=run_dir.name,
+                resume="allow",
+                id=_wandb_id(run_dir),
+            )
+
+    def _truncate(self, last_iteration: int) -> None:
+        """Drop rows logged after the checkpoint a resumed run continues from."""
+        with self.path.open(newline="") as f:
+            rows = [r for r in csv.DictReader(f) if int(r["iteration"]) <= last_iteration]
+        with self.path.open("w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(rows)
+
+    def log(self, row: dict[str, Any]) -> None:
+        self._csv.writerow({k: _fmt(row.get(k)) for k in COLUMNS})
+        self._file.flush()
+        if self._wandb is not None:
+            self._wandb.log({k: v for k, v in row.items() if isinstance(v, int | float)}, step=row["iteration"])
+        if row["iteration"] % self.print_every == 0:
+            print(progress_line(row), file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        self._file.close()
+        if self._wandb is not None:
+            self._wandb.finish()
+
+
+def _fmt(v: Any) -> Any:
+    if isinstance(v, float):
+        return "" if math.isnan(v) else f"{v:.6g}"
+    return "" if v is None else v
+
+
+def progress_line(r: dict[str, Any]) -> str:
+    parts = [
+        f"it {r['iteration']:5d}",
+        f"{r.get('env_steps_per_s', 0) / 1e3:7.1f}k steps/s",
+        f"task {r.get('task', 0):.3f}",
+        f"imi {r.get('imitation', 0):.3f}",
+        f"bc {r.get('bc', 0):.3f}",
+        f"con {r.get('contact', 0):.3f}",
+        f"kp {r.get('kp', 0):.1f} kv {r.get('kv', 0):.1f}",
+    ]
+    if r.get("add_auc") is not None and not math.isnan(r["add_auc"]):
+        parts.append(f"ADD-AUC {r['add_auc']:.3f}")
+    return " | ".join(parts)
+
+
+def _wandb_id(run_dir: Path) -> str:
+    import hashlib
+
+    return hashlib.sha1(str(run_dir.resolve()).encode()).hexdigest()[:12]

@@ -1,0 +1,124 @@
+"""Entry `python -m src.sim.bench hand=<h> clip=<c> sim=<cpu|warp> num_envs=<n> steps=<s>`: throughput.
+
+Measures (1) physics alone: world-steps per second of the backend with constant controls, counting
+every substep; (2) the whole environment step with random actions (actions, virtual controller, physics,
+rewards, terminations, resets, observations), in environment steps per second; and, with
+`bench.profile=true`, where the time of an environment step goes. The last line is
+`physics_steps_per_s=<x> env_steps_per_s=<y> num_envs=<n> device=<name>`.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections import defaultdict
+
+import torch
+from omegaconf import DictConfig
+
+from src.entry import stage_main
+
+log = logging.getLogger("bench")
+
+
+def _sync(device: torch.device) -> None:
+    if device.type == "cuda":
+        torch.cuda.synchronize(device)
+
+
+def device_name(device: torch.device) -> str:
+    if device.type == "cuda":
+        return torch.cuda.get_device_name(device).replace(" ", "_")
+    import platform
+
+    return f"cpu-{platform.processor() or platform.machine()}-{torch.get_num_threads()}threads"
+
+
+def time_physics(env, steps: int, warmup: int) -> float:
+    b = env.backend
+    for _ in range(warmup):
+        b.step()
+    _sync(env.device)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        b.step()
+    _sync(env.device)
+    return env.num_envs * b.substeps * steps / (time.perf_counter() - t0)
+
+
+def time_env(env, steps: int, warmup: int) -> float:
+    g = torch.Generator(device=env.device).manual_seed(0)
+    actions = [torch.rand(env.num_envs, env.act_dim, generator=g, device=env.device) * 2 - 1 for _ in range(8)]
+    for i in range(warmup):
+        env.step(actions[i % 8])
+    _sync(env.device)
+    t0 = time.perf_counter()
+    for i in range(steps):
+        env.step(actions[i % 8])
+    _sync(env.device)
+    return env.num_envs * steps / (time.perf_counter() - t0)
+
+
+def profile_env(env, steps: int) -> dict[str, float]:
+    """Seconds per environment step in each part, measured with device synchronisation around each."""
+    parts: dict[str, float] = defaultdict(float)
+    a = torch.zeros(env.num_envs, env.act_dim, device=env.device)
+
+    def timed(name, fn, *args):
+        _sync(env.device)
+        t = time.perf_counter()
+        out = fn(*args)
+        _sync(env.device)
+        parts[name] += time.perf_counter() - t
+        return out
+
+    for _ in range(steps):
+        timed("actions+controller", env._apply, a)
+        timed("physics", env.backend.step)
+        env.t = env.t + 1
+        s = timed("read state", env.read)
+        unstable = timed("stability check", env.backend.unstable)
+        terms = timed("rewards", env.reward_terms, s, a)
+        done = timed("terminations", env.terminated, s, terms, unstable) | (env.t >= env.T - 1)
+        timed("resets", env.reset, done)
+        timed("observations", env.observe)
+    return {k: v / steps for k, v in parts.items()}
+
+
+@stage_main(
+    "bench",
+    "physics and environment throughput of one (hand, clip) scene",
+    aliases={"num_envs": "bench.num_envs", "steps": "bench.steps"},
+)
+def main(cfg: DictConfig) -> str:
+    from src.rl.env import make_env
+    from src.sim.backends import resolve_backend
+
+    n, steps, warmup = int(cfg.bench.num_envs), int(cfg.bench.steps), int(cfg.bench.warmup)
+    t0 = time.perf_counter()
+    env = make_env(cfg, n)
+    log.info(
+        "built %s x %d worlds on %s (%s) in %.1f s: nq %d, ngeom %d, obs %d, actions %d",
+        cfg.hand.name,
+        n,
+        resolve_backend(cfg.sim.backend),
+        env.device,
+        time.perf_counter() - t0,
+        env.backend.model.nq,
+        env.backend.model.ngeom,
+        env.obs_dim,
+        env.act_dim,
+    )
+    physics = time_physics(env, steps, warmup)
+    env_rate = time_env(env, steps, warmup)
+    if cfg.bench.profile:
+        prof = profile_env(env, max(5, steps // 4))
+        total = sum(prof.values())
+        for k, v in sorted(prof.items(), key=lambda kv: -kv[1]):
+            print(f"  {k:20s} {1e3 * v:8.3f} ms/step  {100 * v / total:5.1f} %")
+    name = device_name(env.device)
+    return f"physics_steps_per_s={physics:.1f} env_steps_per_s={env_rate:.1f} num_envs={n} device={name}"
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,61 @@
+"""The heatmap and tables from a fabricated sweep directory of eval artifacts."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+from conftest import last_line, run_module
+
+from src import artifacts
+from src.artifacts import Provenance
+
+
+def write_eval(path, method, hand, clip, seed, auc):
+    E, T, S = 2, 5, 11
+    arrays = {
+        "achieved": np.zeros((E, T, 8), np.float32),
+        "target": np.zeros((T, 8), np.float32),
+        "add": np.zeros((E, T, 2), np.float32),
+        "alive": np.ones((E, T), bool),
+        "thresholds": np.linspace(0, 0.1, S).astype(np.float32),
+        "success": np.ones((E, S), np.float32),
+        "add_auc": np.full(E, auc, np.float32),
+    }
+    meta = {"method": method, "hand": hand, "clip": clip, "seed": seed, "run_dir": str(path.parent.parent)}
+    artifacts.save(path, "eval", arrays, Provenance("eval", {"m": method, "h": hand, "c": clip, "s": seed}), meta)
+
+
+def test_heatmap_from_fabricated_sweep(tmp_path):
+    values = {}
+    for m in ("ours", "objdex"):
+        for h in ("allegro", "schunk", "inspire"):
+            for c in ("lidbox-0-100", "lidbox-0-300"):
+                if (m, h, c) == ("objdex", "inspire", "lidbox-0-300"):
+                    continue  # a cell the budget did not allow
+                for s in (0, 1):
+                    auc = 0.5 + 0.1 * s + (0.2 if m == "ours" else 0.0)
+                    values.setdefault((m, h, c), []).append(auc)
+                    write_eval(tmp_path / m / h / c / f"seed{s}" / "eval" / "best-eval.npz", m, h, c, s, auc)
+    # a last-checkpoint eval of the same run must not count twice
+    write_eval(
+        tmp_path / "ours" / "allegro" / "lidbox-0-100" / "seed0" / "eval" / "last-eval.npz",
+        "ours",
+        "allegro",
+        "lidbox-0-100",
+        0,
+        0.0,
+    )
+    r = run_module("src.eval.heatmap", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    png = last_line(r.stdout)
+    assert png.endswith("heatmap.png") and (tmp_path / "figures" / "bars.png").exists()
+    with (tmp_path / "figures" / "results.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * 3 * 2
+    got = {(r["method"], r["hand"], r["clip"]): r for r in rows}
+    assert float(got[("ours", "allegro", "lidbox-0-100")]["add_auc_mean"]) == np.float32(np.mean([0.7, 0.8]))
+    assert got[("ours", "allegro", "lidbox-0-100")]["seeds"] == "2"
+    assert got[("objdex", "inspire", "lidbox-0-300")]["seeds"] == "0"
+    md = (tmp_path / "figures" / "results.md").read_text()
+    assert "not run" in md and "| ours | schunk |" in md
