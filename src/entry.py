@@ -77,7 +77,7 @@ def stage_main(
     def deco(task: Callable[[DictConfig], object]) -> Callable[[], None]:
         @functools.wraps(task)
         def run(cfg: DictConfig) -> object:
-            logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="[%(name)s] %(message)s")
+            logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="[%(name)s] %(message)s", force=True)
             try:
                 out = task(cfg)
             except (StageError, ArtifactError) as e:

@@ -56,6 +56,7 @@ def test_clip_strings():
 
 def test_unknown_options_are_one_line_listing_valid_names():
     msg = check_group_overrides(["hand=allegro,shadow"])
-    assert msg == "unknown hand 'shadow'; valid: ability, allegro, dexrobot, inspire, schunk, xhand"
+    assert msg == "unknown hand 'shadow'; valid: " + ", ".join(group_options("hand"))
+    assert {"allegro", "schunk", "inspire", "xhand", "ability", "dexrobot"} <= set(group_options("hand"))
     assert "not of the form" in check_group_overrides(["clip=ketchup"])
     assert check_group_overrides(["hand=allegro", "seed=0-4", "rl.num_envs=8"]) is None

@@ -8,3 +8,16 @@ solver: newton
 cone: pyramidal
 iterations: 20
 ls_iterations: 10
+scene:
+  floor: true             # plane at z = 0 (collides with the object only)
+  support:                # the fixed box the object starts on (reference: 0.2 x 0.2 x 0.1 m, top at 0.95 m)
+    enabled: true
+    xy: [0.0, -0.08]      # m, centre of the footprint
+    top: 0.95             # m, height of the top face
+    size: [0.2, 0.2, 0.1] # m, full extents x, y, z
+    friction: 1.0
+  object_pos: [0.0, 0.0, 0.0]   # m, where the object's free joint starts (episodes set it from the demo)
+  hand_gravcomp: 1.0      # body gravity compensation of the hands: 1 holds a floating hand still (see docs/hands.md)
+collision:                # hand geoms always touch the object; these add more pairs (slower)
+  hand_self: false        # contacts between links of one hand (adjacent and palm-proximal pairs excluded)
+  hand_hand: false        # contacts between the left and the right hand

@@ -1,0 +1,253 @@
+"""Compose one simulation scene: a left hand, a right hand, a floor, a support box and an optional object.
+
+Built with MuJoCo's `MjSpec`, so every name stays addressable: the left hand is attached with the prefix
+`left/`, the right with `right/`, the object with `object/` (`left/<joint>`, `object/bottom`,
+`object/hinge`, `object/root`). The spec is returned uncompiled so the environment can still add sensors.
+
+The robot wrist joints are in world coordinates (their zero is the world origin), so hands are attached
+at the origin; the object is attached at `scene.object_pos` (its free joint's initial position).
+
+Collision bits (project-wide): 1 object, 2 hands, 4 floor and support. By default hand geoms collide with
+the object only. `collision.hand_self` and `collision.hand_hand` switch on contacts inside a hand and
+between the hands with scene-internal bits (8/16 per hand for self contact, 32/64 across hands), plus
+<exclude> pairs for links at most two joints apart (adjacent links, palm and proximal phalanges).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mujoco
+from omegaconf import DictConfig, OmegaConf
+
+from src.entry import StageError
+from src.sim.handmodel import HandModel, SideModel
+
+OBJECT = 1
+HAND = 2
+WORLD = 4
+SELF_BIT = {"left": 8, "right": 16}
+CROSS_BIT = {"left": (32, 64), "right": (64, 32)}  # (what this hand is, what it collides with)
+INTEGRATORS = {
+    "euler": "mjINT_EULER",
+    "implicit": "mjINT_IMPLICIT",
+    "implicitfast": "mjINT_IMPLICITFAST",
+    "rk4": "mjINT_RK4",
+}
+SOLVERS = {"newton": "mjSOL_NEWTON", "cg": "mjSOL_CG", "pgs": "mjSOL_PGS"}
+CONES = {"pyramidal": "mjCONE_PYRAMIDAL", "elliptic": "mjCONE_ELLIPTIC"}
+
+
+@dataclass(frozen=True)
+class SceneOptions:
+    """The scene part of conf/sim/*.yaml as plain values."""
+
+    timestep: float = 1 / 120
+    integrator: str = "implicitfast"
+    solver: str = "newton"
+    cone: str = "pyramidal"
+    iterations: int = 20
+    ls_iterations: int = 10
+    floor: bool = True
+    support: bool = True
+    support_xy: tuple[float, float] = (0.0, -0.08)
+    support_top: float = 0.95  # m, height of the support's top face
+    support_size: tuple[float, float, float] = (0.2, 0.2, 0.1)  # m, full extents
+    support_friction: float = 1.0
+    object_pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    hand_gravcomp: float = 1.0
+    hand_self: bool = False
+    hand_hand: bool = False
+
+    @staticmethod
+    def from_cfg(cfg: Any) -> SceneOptions:
+        """From the composed config, or its `sim` node (either works)."""
+        if isinstance(cfg, DictConfig):
+            cfg = OmegaConf.to_container(cfg, resolve=True)
+        cfg = dict(cfg or {})
+        sim = cfg.get("sim", cfg)
+        scene, coll = sim.get("scene") or {}, sim.get("collision") or {}
+        sup = scene.get("support") or {}
+        d = SceneOptions()
+        return SceneOptions(
+            timestep=float(sim.get("timestep", d.timestep)),
+            integrator=str(sim.get("integrator", d.integrator)),
+            solver=str(sim.get("solver", d.solver)),
+            cone=str(sim.get("cone", d.cone)),
+            iterations=int(sim.get("iterations", d.iterations)),
+            ls_iterations=int(sim.get("ls_iterations", d.ls_iterations)),
+            floor=bool(scene.get("floor", d.floor)),
+            support=bool(sup.get("enabled", d.support)),
+            support_xy=tuple(float(v) for v in sup.get("xy", d.support_xy)),
+            support_top=float(sup.get("top", d.support_top)),
+            support_size=tuple(float(v) for v in sup.get("size", d.support_size)),
+            support_friction=float(sup.get("friction", d.support_friction)),
+            object_pos=tuple(float(v) for v in (scene.get("object_pos") or d.object_pos)),
+            hand_gravcomp=float(scene.get("hand_gravcomp", d.hand_gravcomp)),
+            hand_self=bool(coll.get("hand_self", d.hand_self)),
+            hand_hand=bool(coll.get("hand_hand", d.hand_hand)),
+        )
+
+
+@dataclass
+class Scene:
+    """An uncompiled two-hand scene and the names needed to address its parts."""
+
+    spec: mujoco.MjSpec
+    hand: HandModel
+    options: SceneOptions
+    has_object: bool
+
+    @staticmethod
+    def prefix(part: str) -> str:
+        """'left' -> 'left/', 'right' -> 'right/', 'object' -> 'object/'."""
+        return f"{part}/"
+
+    def name(self, part: str, name: str) -> str:
+        return f"{part}/{name}"
+
+    def joints(self, side: str) -> list[str]:
+        """(J,) prefixed joint names of a side, in qpos order."""
+        return [self.name(side, j) for j in self.hand.side(side).joints]
+
+    def actuators(self, side: str) -> list[str]:
+        """(A,) prefixed actuator names of a side, in action order."""
+        return [self.name(side, a) for a in self.hand.side(side).actuators]
+
+    def compile(self) -> mujoco.MjModel:
+        try:
+            return self.spec.compile()
+        except ValueError as e:
+            raise StageError(f"the {self.hand.name} scene does not compile: {e}") from None
+
+
+def _set_options(spec: mujoco.MjSpec, o: SceneOptions) -> None:
+    for key, table in (("integrator", INTEGRATORS), ("solver", SOLVERS), ("cone", CONES)):
+        if getattr(o, key) not in table:
+            raise StageError(f"sim.{key} '{getattr(o, key)}' is not one of {', '.join(table)}")
+    spec.option.timestep = o.timestep
+    spec.option.integrator = getattr(mujoco.mjtIntegrator, INTEGRATORS[o.integrator])
+    spec.option.solver = getattr(mujoco.mjtSolver, SOLVERS[o.solver])
+    spec.option.cone = getattr(mujoco.mjtCone, CONES[o.cone])
+    spec.option.iterations = o.iterations
+    spec.option.ls_iterations = o.ls_iterations
+
+
+def _add_world(spec: mujoco.MjSpec, o: SceneOptions) -> None:
+    world = spec.worldbody
+    if o.floor:
+        world.add_geom(
+            name="floor",
+            type=mujoco.mjtGeom.mjGEOM_PLANE,
+            size=[0, 0, 0.05],
+            contype=WORLD,
+            conaffinity=OBJECT,
+            rgba=[0.82, 0.82, 0.8, 1],
+        )
+    if o.support:
+        sx, sy, sz = o.support_size
+        world.add_geom(
+            name="support",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[sx / 2, sy / 2, sz / 2],
+            pos=[o.support_xy[0], o.support_xy[1], o.support_top - sz / 2],
+            contype=WORLD,
+            conaffinity=OBJECT,
+            friction=[o.support_friction, 0.005, 0.0001],
+            rgba=[0.55, 0.42, 0.3, 1],
+        )
+    world.add_light(pos=[0, -0.6, 2.2], dir=[0, 0.4, -1], diffuse=[0.7, 0.7, 0.7])
+
+
+def _load_child(path: Path, parent: mujoco.MjSpec) -> mujoco.MjSpec:
+    """A part's spec with the scene's options copied in: the part's own <option> would only raise
+    attach-conflict warnings (the parent's options win anyway)."""
+    try:
+        child = mujoco.MjSpec.from_file(str(path))
+    except ValueError as e:
+        raise StageError(f"{path}: does not load: {e}") from None
+    for key in ("timestep", "integrator", "solver", "cone", "iterations", "ls_iterations", "gravity"):
+        setattr(child.option, key, getattr(parent.option, key))
+    return child
+
+
+def _collision_bits(side: str, o: SceneOptions) -> tuple[int, int]:
+    contype, conaffinity = HAND, OBJECT
+    if o.hand_self:
+        contype |= SELF_BIT[side]
+        conaffinity |= SELF_BIT[side]
+    if o.hand_hand:
+        is_bit, hits_bit = CROSS_BIT[side]
+        contype |= is_bit
+        conaffinity |= hits_bit
+    return contype, conaffinity
+
+
+def _joint_distance_pairs(spec: mujoco.MjSpec, bodies: list[str], max_joints: int = 2) -> list[tuple[str, str]]:
+    """Pairs of `bodies` at most `max_joints` moving joints apart along the tree (self-contact excludes)."""
+
+    def chain(name: str) -> list[tuple[str, int]]:
+        out, b, joints = [], spec.body(name), 0
+        while b is not None and b.name != "world":
+            out.append((b.name, joints))
+            joints += len(b.joints)
+            b = b.parent
+        return out
+
+    paths = {b: dict(chain(b)) for b in bodies}
+    pairs = []
+    for i, a in enumerate(bodies):
+        for b in bodies[i + 1 :]:
+            common = [n for n in paths[a] if n in paths[b]]
+            if common:
+                n = common[0]  # the lowest common ancestor
+                if paths[a][n] + paths[b][n] <= max_joints:
+                    pairs.append((a, b))
+    return pairs
+
+
+def _attach_hand(spec: mujoco.MjSpec, side: SideModel, o: SceneOptions) -> None:
+    child = _load_child(side.mjcf, spec)
+    prefix = Scene.prefix(side.side)
+    spec.attach(child, prefix=prefix, frame=spec.worldbody.add_frame())
+    contype, conaffinity = _collision_bits(side.side, o)
+    for body in spec.bodies:
+        if body.name.startswith(prefix):
+            body.gravcomp = o.hand_gravcomp
+    for geom in spec.geoms:
+        if geom.name.startswith(prefix) and geom.contype:
+            geom.contype, geom.conaffinity = contype, conaffinity
+    if o.hand_self:
+        names = [prefix + b for b in side.collision_bodies]
+        for a, b in _joint_distance_pairs(spec, names):
+            spec.add_exclude(bodyname1=a, bodyname2=b)
+
+
+def _attach_object(spec: mujoco.MjSpec, object_xml: Path, o: SceneOptions) -> None:
+    child = _load_child(object_xml, spec)
+    frame = spec.worldbody.add_frame(pos=list(o.object_pos))
+    spec.attach(child, prefix=Scene.prefix("object"), frame=frame)
+    for required in ("object/bottom", "object/top"):
+        if spec.body(required) is None:
+            raise StageError(f"{object_xml}: needs bodies 'bottom' and 'top' (found no '{required[7:]}')")
+
+
+def build_scene(hand: HandModel, object_xml: Path | str | None, cfg: Mapping | DictConfig | None = None) -> Scene:
+    """Left hand, right hand, floor, support box and (if given) the object, as one uncompiled MjSpec.
+
+    `cfg` is the composed config or its `sim` node (timestep, solver, ..., `scene`, `collision`).
+    """
+    o = SceneOptions.from_cfg(cfg)
+    spec = mujoco.MjSpec()
+    spec.modelname = f"{hand.name}_scene"
+    spec.compiler.degree = False
+    _set_options(spec, o)
+    _add_world(spec, o)
+    for side in hand.sides:
+        _attach_hand(spec, side, o)
+    if object_xml is not None:
+        _attach_object(spec, Path(object_xml), o)
+    return Scene(spec=spec, hand=hand, options=o, has_object=object_xml is not None)
