@@ -119,3 +119,15 @@ def test_warp_cpu_device_agrees_with_c_mujoco(world):
     assert (q_cpu - q_warp).abs().max() < 2e-3
     s_cpu, s_warp = (e.read() for e in envs)
     assert (s_cpu.keypoints - s_warp.keypoints).abs().max() < 2e-3
+
+
+def test_torchrl_env_specs_and_rollout(world):
+    from torchrl.envs.utils import check_env_specs
+
+    from src.rl.torchrl_env import TorchRLEnv
+
+    env = TorchRLEnv(make_env(world, B=3))
+    check_env_specs(env)
+    td = env.rollout(T + 5, break_when_any_done=False)  # crosses the end of the clip: resets via _reset
+    assert td.batch_size == (3, T + 5)
+    assert td["next", "done"].any() and torch.isfinite(td["next", "observation"]).all()

@@ -201,8 +201,13 @@ class BimanualEnv:
             fail |= (kp_err > e_finger) | (terms["err_pos"] > e_pos) | (terms["err_rot"] > e_rot)
         return fail
 
-    def step(self, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, dict]:
-        """action (B, 2A) -> observation (B, O), reward (B,), done (B,), info (tensors)."""
+    def step(
+        self, action: torch.Tensor, auto_reset: bool = True
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, dict]:
+        """action (B, 2A) -> observation (B, O), reward (B,), done (B,), info (tensors).
+
+        With `auto_reset`, finished worlds start a new episode and their observation is its first one.
+        """
         action = action.to(self.device, torch.float32)
         self._apply(action)
         self.backend.step()
@@ -223,7 +228,8 @@ class BimanualEnv:
             episode=self.ep_sums / max(1, self.T - 1),
             obj=s.obj,
         )
-        self.reset(done)
+        if auto_reset:
+            self.reset(done)
         return self.observe(), reward, done, info
 
     def observe(self, s: State | None = None) -> torch.Tensor:

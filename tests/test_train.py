@@ -1,0 +1,104 @@
+"""Training on the CPU: every method with the smoke preset leaves its artifacts; a killed run resumes."""
+
+from __future__ import annotations
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+from conftest import ROOT, last_line, run_module
+
+METHODS = ["ours", "task_aux", "objdex", "maniptrans", "kinematic"]
+
+
+@pytest.fixture(scope="module")
+def outputs(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("outputs")  # shared: the stage artifacts are built once
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", METHODS)
+def test_smoke_training_leaves_artifacts(outputs, method):
+    r = run_module("src.rl.train", "rl=smoke", f"method={method}", f"paths.outputs={outputs}", "eval.episodes=2")
+    assert r.returncode == 0, r.stderr[-3000:]
+    run = Path(last_line(r.stdout))
+    assert run.is_dir() and (run / "config.yaml").is_file()
+    evals = list((run / "eval").glob("*-eval.npz"))
+    assert evals and list((run / "eval").glob("*-eval.csv"))
+    assert any(line.startswith("add_auc=") for line in r.stdout.splitlines())
+    if method == "kinematic":
+        assert not list(run.glob("*.pt"))
+        return
+    assert (run / "best.pt").is_file() and (run / "last.pt").is_file() and (run / "policy.npz").is_file()
+    with (run / "log.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["iteration"]) for r in rows] == [1, 2, 3]
+    state = torch.load(run / "last.pt", weights_only=False)
+    assert state["iteration"] == 3 and state["config"]["method"]["name"] == method
+
+
+@pytest.mark.slow
+def test_killed_run_resumes_where_it_stopped(outputs):
+    args = [
+        "rl=smoke",
+        "method=ours",
+        f"paths.outputs={outputs}",
+        "eval.episodes=2",
+        "run.tag=-resume",
+        "rl.max_iterations=8",
+        "rl.checkpoint_every=1",
+        "method.curriculum.wait=1",
+        "method.curriculum.gap=1",
+        "method.curriculum.window=2",
+        "method.curriculum.thresholds.task=0.0",
+        "method.curriculum.min_length_frac=0",
+        "method.curriculum.hard_stop_frac=10",
+    ]
+    cmd = [sys.executable, "-m", "src.rl.train", *args]
+    run = outputs / "runs/smoke/allegro/lidbox-0-100/ours/seed0-resume"
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        last = run / "last.pt"
+        if last.exists():
+            try:
+                if torch.load(last, weights_only=False)["iteration"] >= 3:
+                    break
+            except Exception:  # noqa: BLE001 - being written
+                pass
+        time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed = torch.load(run / "last.pt", weights_only=False)
+    k = killed["iteration"]
+    assert 3 <= k < 8
+    r = run_module("src.rl.train", *args)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert f"resuming {run} at iteration {k}" in r.stderr
+    final = torch.load(run / "last.pt", weights_only=False)
+    assert final["iteration"] == 8 and final["finished"]
+    assert final["curriculum"]["decays"] >= killed["curriculum"]["decays"]
+    with (run / "log.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["iteration"]) for r in rows] == list(range(1, 9))
+    resumed = rows[k]  # first iteration after the checkpoint
+    assert float(resumed["kp"]) <= killed["curriculum"]["kp"] + 1e-6
+    r = run_module("src.rl.train", *args)  # a finished run is not trained again
+    assert r.returncode == 0 and "resuming" in r.stderr
+    assert torch.load(run / "last.pt", weights_only=False)["iteration"] == 8
+
+
+def test_other_config_in_the_same_run_dir_is_refused(outputs, tmp_path):
+    from src.rl.checkpoint import config_difference
+
+    assert (
+        config_difference({"rl": {"num_envs": 4, "max_iterations": 3}}, {"rl": {"num_envs": 4, "max_iterations": 9}})
+        is None
+    )
+    assert "rl.num_envs" in config_difference({"rl": {"num_envs": 4}}, {"rl": {"num_envs": 8}})
