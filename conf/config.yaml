@@ -22,10 +22,39 @@ paths:
 
 data:
   format: auto        # auto (synthetic objects built in, else needs data.root) | synthetic | arctic_raw | arctic_processed | dexmachina
-  root: null          # folder of the source data (see README, "Bring ARCTIC")
+  root: null          # folder of the source data (see docs/data.md, "Bring ARCTIC")
   mano_dir: null      # folder with MANO_LEFT.pkl / MANO_RIGHT.pkl, only for ARCTIC raw hands
+  processed_dir: null # ARCTIC processed seqs (holding sXX/<seq>.npy) when not under data.root
   playback: demo      # demo: one demo frame per control step (as the reference); realtime: resample to the control rate
-  seed: 0             # seed of the synthetic demonstrations
+  seed: 0             # seed of the synthetic demonstrations and of the surface point sampling
+  surface_points: 800 # P: dense surface points per object part (evaluation, contacts)
+  hinge_margin: 0.1   # rad added on both sides of the demonstrated hinge range for the joint limits (lower >= 0)
+  object:             # physics of the generated object models
+    density: 500.0        # kg/m^3 -> part masses and inertias (a hollow household object)
+    min_part_mass: 0.005  # kg, floor for tiny parts such as a bottle cap
+    friction: 1.0         # sliding friction of the collision hulls
+    hinge_damping: 0.02   # N m s / rad
+    hinge_armature: 0.001 # kg m^2, steadies a light lid
+  coacd:              # convex decomposition of the part meshes (cached by mesh hash in <paths.cache>/coacd)
+    threshold: 0.08         # concavity tolerance; lower = more hulls
+    max_convex_hull: 12     # hull cap per part: collision cost matters on the GPU
+    max_ch_vertex: 48       # vertices per hull (also MuJoCo's maxhullvert)
+    preprocess_mode: auto   # remesh only non-manifold input
+    preprocess_resolution: 30
+    resolution: 1000
+    mcts_nodes: 12          # search sizes, small so a part takes seconds on 2 cores
+    mcts_iterations: 60
+    mcts_max_depth: 2
+    seed: 0
+    timeout_s: 180          # slower than this: one convex hull instead (with a warning)
+  synthetic:          # the built-in demonstrations (lidbox, booklet, clamshell); see docs/data.md
+    hand_scale: 1.0       # human hand size (1.0: 18.9 cm long adult hand)
+    clearance: 0.0015     # m between finger surfaces and the object when grasping
+    pregrasp: 0.04        # m, how far from the object the hands start and retreat to
+    lift: [0.08, 0.12]    # m, lift height range (drawn per object with data.seed)
+    rotate_deg: [20, 40]  # rotation about the vertical while lifted
+    tilt_deg: [5, 12]     # tilt toward the person while lifted
+    lid_deg: [60, 85]     # how far the lid is opened
 
 env:                  # the environment shared by every method (methods override parts of it)
   actions:
@@ -53,6 +82,38 @@ bench:                # python -m src.sim.bench (num_envs=..., steps=... are sho
   steps: 200            # control steps timed (after warm-up)
   warmup: 10
   profile: true         # time the parts of an environment step (physics, observation, reward, ...)
+
+retarget:             # src/retarget: kinematic retargeting of both hands, then the object-aware replay
+  demo: null          # path of a demo artifact to use instead of preparing the clip (custom data, tests)
+  device: ${device}   # torch device of the optimisation: auto | cpu | cuda | cuda:<n>
+  threads: 1          # torch CPU threads while optimising: its tensors are small, so more threads mostly wait
+  iterations: 20      # Levenberg-Marquardt steps at most (accepted or rejected)
+  tol: 2.0e-3         # stop when an accepted step lowers the clip's cost by less than this fraction
+  damping: 1.0        # initial Marquardt damping (times diag(H)); shrinks x0.3 per accepted step
+  huber_delta: 0.02   # m, smooth-L1 beta of both objectives (dex-retargeting's default)
+  vector_weight: 1.0  # origin-to-link vectors vs the scaled human wrist-to-joint vectors
+  position_weights:   # robot keypoints vs the unscaled human ones; this alone places the wrist translation
+    wrist: 0.05       # origin link vs the human wrist joint
+    tips: 0.1         # fingertip targets vs the human fingertips (so the fingers reach the object)
+    other: 0.0        # other targets (e.g. Schunk's and Ability's proximal links)
+  smooth:             # weight of (x[t+1] - x[t])^2 per joint group (rad or m); replaces the reference's warm start
+    finger: 4.0e-3
+    wrist_rot: 4.0e-3
+    wrist_trans: 4.0
+  prior:              # weight of (x - start)^2: fixes joints that the targets leave free
+    finger: 1.0e-4
+    wrist_rot: 0.0
+    wrist_trans: 0.0
+  finger_init: mid    # start of the fingers: mid (middle of the range, as dex-retargeting) | rest
+  wrist_init: mano    # mano: human wrist_quat + palm alignment fitted per clip | palm: human palm frame per frame
+  replay:
+    steps: 60         # physics steps (1/120 s) with the object pinned at each frame's state
+    backend: null     # null: sim.backend (warp on a GPU, else cpu)
+  tracking: true      # also measure free-space PD tracking of the kinematic trajectory (reported in meta)
+
+contact:              # src/contact: demonstrated contacts assigned to robot collision links
+  gamma: 0.01         # m, an object surface point within this of the human hand surface is in contact
+  max_points: 50      # N_c: farthest-point subsample of the contact points per frame and hand
 
 run:
   tag: ""             # optional suffix that keeps runs with other settings apart

@@ -43,8 +43,8 @@ def test_single_dry_run_line():
 
 
 def test_failed_jobs_do_not_stop_the_sweep():
-    # Until training is built every real (non-dry) job fails: both must still run and be reported.
-    r = run_module("src.rl.train", "-m", "seed=0,1")
+    # Both jobs fail (objects without demonstration data: no data.root): both must still run and be reported.
+    r = run_module("src.rl.train", "-m", "clip=ketchup-0-10,mixer-0-10")
     assert r.returncode == 1
     assert "2 job(s) failed:" in r.stderr
-    assert "seed=0: NotBuiltError" in r.stderr and "seed=1: NotBuiltError" in r.stderr
+    assert "clip=ketchup-0-10: StageError" in r.stderr and "clip=mixer-0-10: StageError" in r.stderr

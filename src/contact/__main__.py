@@ -1,13 +1,17 @@
 """Entry `python -m src.contact hand=<hand> clip=<clip>`: the contact tensors of both hands."""
 
+from pathlib import Path
+
 from omegaconf import DictConfig
 
-from src.entry import NotBuiltError, stage_main
+from src.entry import stage_main
 
 
 @stage_main("contact", "approximate demonstrated contacts and assign them to robot collision links")
-def main(cfg: DictConfig) -> None:
-    raise NotBuiltError("the contact stage is not built yet (issue 5)")
+def main(cfg: DictConfig) -> Path:
+    from src.contact.pipeline import ensure_contacts
+
+    return ensure_contacts(cfg)
 
 
 if __name__ == "__main__":

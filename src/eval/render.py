@@ -118,10 +118,11 @@ def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray
         qpos.append(env.backend.qpos[0].double().cpu().numpy().copy())
         obs = env.observe()
     from src import artifacts
+    from src.data.demo import object_xml
     from src.data.prepare import prepare_demo  # the object model the environment was built with
 
     demo = artifacts.load(prepare_demo(cfg), "demo")
-    return np.stack(qpos), env.task.obj.cpu().numpy(), Path(demo.meta["object_asset"]) / "object.xml"
+    return np.stack(qpos), env.task.obj.cpu().numpy(), object_xml(demo)
 
 
 def write_outputs(images: list[np.ndarray], out_dir: Path, stem: str, fps: int) -> tuple[Path, Path]:

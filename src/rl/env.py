@@ -270,10 +270,10 @@ def env_settings(cfg) -> dict:
 
 def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> BimanualEnv:
     """Build the environment of (cfg.hand, cfg.clip) with `num_envs` worlds, making missing artifacts."""
-    from pathlib import Path
 
     from src import artifacts
     from src.contact import ensure_contacts
+    from src.data.demo import object_xml
     from src.data.prepare import prepare_demo
     from src.retarget import ensure_retarget
     from src.sim.backends import make_backend, resolve_backend
@@ -284,7 +284,7 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
     retarget = artifacts.load(ensure_retarget(cfg), "retarget")
     contacts = artifacts.load(ensure_contacts(cfg), "contacts")
     hand = load_hand(cfg.hand)
-    model, layout = compile_scene(hand, Path(demo.meta["object_asset"]) / "object.xml", cfg.sim)
+    model, layout = compile_scene(hand, object_xml(demo), cfg.sim)
     backend_name = resolve_backend(cfg.sim.backend)
     dev = torch.device(device) if device is not None else resolve_device(cfg.device)
     backend = make_backend(

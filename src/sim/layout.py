@@ -110,6 +110,8 @@ class SceneLayout:
             kp.append([[_adr(model, _sensor_name(side, "kp", s)) + k for k in range(3)] for s in sm.keypoint_sites])
             p, q = _adr(model, _sensor_name(side, "wrist_pos")), _adr(model, _sensor_name(side, "wrist_quat"))
             wrist.append([p, p + 1, p + 2, q, q + 1, q + 2, q + 3])
+            if con is None:  # no object: no contact sensors on either side
+                continue
             try:
                 con.append(
                     [

@@ -1,0 +1,91 @@
+"""Reading a demo artifact and posing its object parts: the conventions every later stage relies on.
+
+Object state per frame (the `demo` schema in src/artifacts.py):
+    obj_pos (T, 3) m and obj_quat (T, 4) wxyz are the world pose of the object's canonical frame, which
+    is the frame of the bottom part (ARCTIC's canonical object frame). obj_hinge (T,) rad is the hinge
+    angle: the top part is the canonical frame rotated by obj_hinge about its -z axis through the origin.
+    So a top-part point p (canonical coordinates at hinge 0) is in the world at
+        obj_pos + R(obj_quat) @ R_z(-obj_hinge) @ p,
+    and a bottom-part point at obj_pos + R(obj_quat) @ p. part_points (2, P, 3) are [bottom, top] surface
+    points in canonical coordinates at hinge 0.
+
+Hands: `<side>/joints` (T, 21, 3) world positions in ARCTIC/MANO order (0 wrist; 1-3 index; 4-6 middle;
+7-9 pinky; 10-12 ring; 13-15 thumb; tips 16 thumb, 17 index, 18 middle, 19 ring, 20 pinky);
+`<side>/wrist_quat` (T, 4) is the MANO global orientation: the rotation from the MANO hand frame to the
+world, about the wrist joint (see src/data/synthetic/hand.py for what the axes of that frame mean).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from src import artifacts
+from src.data.rotations import hinge_quat, quat_mul, quat_to_mat
+
+PART_NAMES = ("bottom", "top")
+# ARCTIC/MANO joint order (see the module docstring); the tip indices per finger.
+JOINT_NAMES = (
+    "wrist",
+    "index1",
+    "index2",
+    "index3",
+    "middle1",
+    "middle2",
+    "middle3",
+    "pinky1",
+    "pinky2",
+    "pinky3",
+    "ring1",
+    "ring2",
+    "ring3",
+    "thumb1",
+    "thumb2",
+    "thumb3",
+    "thumb_tip",
+    "index_tip",
+    "middle_tip",
+    "ring_tip",
+    "pinky_tip",
+)
+FINGER_CHAINS = {  # wrist -> ... -> tip, as joint indices
+    "thumb": (0, 13, 14, 15, 16),
+    "index": (0, 1, 2, 3, 17),
+    "middle": (0, 4, 5, 6, 18),
+    "ring": (0, 10, 11, 12, 19),
+    "pinky": (0, 7, 8, 9, 20),
+}
+
+
+def object_xml(demo: artifacts.Artifact) -> Path:
+    """The object model a demo was made with. `meta.object_asset` is relative to the demo's folder (so a
+    cache can move between machines); absolute paths of older artifacts work too."""
+    folder = Path(str(demo.meta.get("object_asset", "")))
+    if not folder.is_absolute() and demo.path is not None:
+        folder = demo.path.parent / folder
+    return folder / "object.xml"
+
+
+def load_demo(path: str | os.PathLike) -> artifacts.Artifact:
+    """Load and validate a demo artifact (same as `src.artifacts.load(path, "demo")`)."""
+    return artifacts.load(path, "demo")
+
+
+def part_poses(obj_pos: np.ndarray, obj_quat: np.ndarray, obj_hinge: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World poses of [bottom, top]: positions (T, 2, 3) and quaternions (T, 2, 4) wxyz."""
+    obj_pos = np.asarray(obj_pos, dtype=np.float64)
+    bottom_q = np.asarray(obj_quat, dtype=np.float64)
+    top_q = quat_mul(bottom_q, hinge_quat(obj_hinge))
+    pos = np.stack([obj_pos, obj_pos], axis=-2)  # the hinge passes through the canonical origin
+    return pos, np.stack([bottom_q, top_q], axis=-2)
+
+
+def part_points_world(
+    part_points: np.ndarray, obj_pos: np.ndarray, obj_quat: np.ndarray, obj_hinge: np.ndarray
+) -> np.ndarray:
+    """Surface points of both parts in the world: (T, 2, P, 3) from part_points (2, P, 3)."""
+    pos, quat = part_poses(obj_pos, obj_quat, obj_hinge)
+    rot = quat_to_mat(quat)  # (T, 2, 3, 3)
+    return np.einsum("tnij,npj->tnpi", rot, np.asarray(part_points, dtype=np.float64)) + pos[:, :, None, :]

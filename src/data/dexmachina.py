@@ -1,0 +1,148 @@
+"""Reader for DexMachina's processed ARCTIC demonstrations (the files DexMachina users already have).
+
+Layout under `data.root` (DexMachina's assets/arctic/):
+    processed/sXX/<obj>_use_NN.npy   pickled dict:
+        params: obj_trans (T,3) m, obj_quat (T,4) wxyz, obj_arti (T,) rad, [left_quat/right_quat (T,4) wxyz
+                or rot_l/rot_r (T,3) axis-angle: MANO global orientation]
+        world_coord: joints.left/right (T,21,3) m, contacts.left/right (T,50,4) object-surface points
+                (xyz, part id: 1 top, 2 bottom, 0 empty), valid_contacts.left/right (T,50) bool
+    <obj>/bottom_watertight_tiny.obj, <obj>/top_watertight_tiny.obj   part meshes, metres, canonical frame
+    <obj>/decomp/*_part<i>.obj       convex parts (file names containing `top` or `bottom`), used instead of
+                                     CoACD when present
+Frames are ARCTIC's (30 fps), world frame z up.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from src.data.arctic import ARCTIC_FPS, SIDE_KEY, load_pickled_dict, sequence_file
+from src.data.clips import Clip
+from src.data.meshes import Mesh, read_obj
+from src.data.objects import PartMeshes
+from src.data.rotations import aa_to_quat
+from src.data.sequence import SIDES, HandTrack, SourceSequence, check_lengths, checked, normalised
+from src.entry import StageError
+
+PART_MESH = "{part}_watertight_tiny.obj"
+DECOMP_RE = re.compile(r"_part(\d+)$")
+CONTACT_PART = {1: 1, 2: 0}  # DexMachina part id -> ours (0 bottom, 1 top); anything else -> -1
+
+
+def object_dir(root: Path, obj: str) -> Path:
+    folder = root / obj
+    if not (folder / PART_MESH.format(part="bottom")).is_file():
+        found = sorted(p.parent.name for p in root.glob("*/" + PART_MESH.format(part="bottom")))
+        raise StageError(
+            f"DexMachina: unknown object '{obj}': no {folder / PART_MESH.format(part='bottom')} "
+            f"(objects found: {', '.join(found) or 'none'})"
+        )
+    return folder
+
+
+def _decomposition(folder: Path) -> dict[str, list[Mesh]] | None:
+    decomp = folder / "decomp"
+    if not decomp.is_dir():
+        return None
+    out: dict[str, list[Mesh]] = {"bottom": [], "top": []}
+    for f in sorted(decomp.glob("*.obj"), key=lambda p: (p.stem.split("_part")[0], _part_index(p))):
+        if not DECOMP_RE.search(f.stem):
+            continue
+        part = "top" if "top" in f.stem else "bottom" if "bottom" in f.stem else None
+        if part:
+            out[part].append(read_obj(f))
+    return out if out["bottom"] and out["top"] else None
+
+
+def _part_index(p: Path) -> int:
+    m = DECOMP_RE.search(p.stem)
+    return int(m.group(1)) if m else -1
+
+
+def load_template(folder: Path, name: str) -> PartMeshes:
+    paths = {part: folder / PART_MESH.format(part=part) for part in ("bottom", "top")}
+    meshes = {part: read_obj(p) for part, p in paths.items()}
+    return PartMeshes(
+        name,
+        meshes["bottom"],
+        meshes["top"],
+        convex=_decomposition(folder),
+        source=tuple(str(p) for p in paths.values()),
+    )
+
+
+def locate(root: Path, clip: Clip) -> dict[str, Path]:
+    processed = root / "processed"
+    if not processed.is_dir():
+        raise StageError(f"data.root: no processed/ folder under {root} (DexMachina's assets/arctic)")
+    return {
+        "processed": sequence_file(processed, clip, ".npy", "DexMachina processed"),
+        "template": object_dir(root, clip.obj),
+    }
+
+
+def _contacts(world: dict, side: str, path: Path, n: int) -> tuple[np.ndarray | None, np.ndarray | None]:
+    raw = world.get(f"contacts.{side}")
+    if raw is None:
+        return None, None
+    c = checked(raw, (n, None, 4), path, f"world_coord.contacts.{side}")
+    valid = world.get(f"valid_contacts.{side}")
+    valid = np.ones(c.shape[:2], bool) if valid is None else np.asarray(valid).astype(bool)
+    if valid.shape != c.shape[:2]:
+        raise StageError(
+            f"{path}: field 'world_coord.valid_contacts.{side}' has shape {valid.shape}, expected {c.shape[:2]}"
+        )
+    part = np.full(c.shape[:2], -1, dtype=np.int8)
+    ids = np.rint(c[..., 3]).astype(int)
+    for theirs, ours in CONTACT_PART.items():
+        part[(ids == theirs) & valid] = ours
+    pts = np.where((part >= 0)[..., None], c[..., :3], 0.0)
+    return pts, part
+
+
+def _wrist(params: dict, side: str, path: Path) -> np.ndarray:
+    if f"{side}_quat" in params:
+        return normalised(checked(params[f"{side}_quat"], (None, 4), path, f"params.{side}_quat"))
+    k = f"rot_{SIDE_KEY[side]}"
+    if k in params:
+        return normalised(aa_to_quat(checked(params[k], (None, 3), path, f"params.{k}")))
+    raise StageError(f"{path}: field 'params.{side}_quat' (or 'params.{k}') is missing")
+
+
+def read(files: dict[str, Path], clip: Clip) -> SourceSequence:
+    path = files["processed"]
+    d = load_pickled_dict(path, "DexMachina processed demonstration")
+    for key in ("params", "world_coord"):
+        if key not in d:
+            raise StageError(f"{path}: field '{key}' is missing")
+    params, world = d["params"], d["world_coord"]
+    for key in ("obj_trans", "obj_quat", "obj_arti"):
+        if key not in params:
+            raise StageError(f"{path}: field 'params.{key}' is missing")
+    pos = checked(params["obj_trans"], (None, 3), path, "params.obj_trans")
+    quat = normalised(checked(params["obj_quat"], (None, 4), path, "params.obj_quat"))
+    hinge = checked(params["obj_arti"], (None,), path, "params.obj_arti")
+    n = check_lengths(path, obj_trans=pos, obj_quat=quat, obj_arti=hinge)
+    hands = {}
+    for side in SIDES:
+        if f"joints.{side}" not in world:
+            raise StageError(f"{path}: field 'world_coord.joints.{side}' is missing")
+        joints = checked(world[f"joints.{side}"], (n, 21, 3), path, f"world_coord.joints.{side}")
+        wrist = _wrist(params, side, path)
+        check_lengths(path, obj_arti=hinge, **{f"{side}_quat": wrist})
+        pts, part = _contacts(world, side, path, n)
+        hands[side] = HandTrack(joints, wrist, None, pts, part)
+    return SourceSequence(
+        name=f"{clip.subject}/{clip.sequence}",
+        source="dexmachina",
+        fps=ARCTIC_FPS,
+        obj_pos=pos,
+        obj_quat=quat,
+        obj_hinge=hinge,
+        hands=hands,
+        parts=load_template(files["template"], clip.obj),
+        files=(str(path),),
+    )

@@ -1,0 +1,164 @@
+"""Benchmark `python -m src.retarget.bench [hand=allegro] [clip=lidbox-0-300] [repeats=3] [replay=true] [dex=true]`.
+
+Times the kinematic retargeting of both hands over a clip (ours: one batched optimisation per hand) and,
+in the same run on the same data, dex-retargeting 0.5.0's per-frame SLSQP vector retargeting warm-started
+from the previous frame (the reference's method; optional dependency: `pip install -e '.[bench]'`). Both
+are scored with the same metric: |robot origin-to-tip vector - scaling * human wrist-to-tip vector| in mm,
+per finger. Then times the object-aware replay (all frames as parallel worlds) on the configured backend.
+Other `key=value` arguments are Hydra overrides (e.g. `retarget.device=cuda sim=warp`). Prints figures only.
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+
+import numpy as np
+import torch
+
+from src.artifacts import SIDES, load
+from src.retarget import replay as R
+from src.retarget.kinematic import TIP_NAMES, RetargetSettings, SideProblem, retarget_side
+from src.retarget.pipeline import _plain, demo_path, object_xml, resolve_device, torch_threads
+from src.sim.backends import resolve_backend
+from src.sim.handmodel import REPO, HandModel, load_hand
+
+BENCH_KEYS = ("repeats", "replay", "dex")
+
+
+def compose(overrides: list[str]):
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_dir
+
+    from src.entry import CONF_DIR
+
+    defaults = {"hand": "hand=allegro", "clip": "clip=lidbox-0-300"}
+    for o in overrides:
+        defaults.pop(o.split("=", 1)[0], None)
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return hydra_compose(config_name="config", overrides=[*defaults.values(), *overrides])
+
+
+def per_finger_mm(side, err: np.ndarray) -> dict[str, float]:
+    """err (T, Nv) m -> mean mm per fingertip target."""
+    return {
+        TIP_NAMES[h]: float(err[:, i].mean() * 1000) for i, h in enumerate(side.retarget.human_idx) if h in TIP_NAMES
+    }
+
+
+def run_ours(hand: HandModel, demo, settings: RetargetSettings, device, threads: int):
+    with torch_threads(threads):
+        t0 = time.perf_counter()
+        res = {
+            sm.side: retarget_side(
+                sm, demo[f"{sm.side}/joints"], demo[f"{sm.side}/wrist_quat"], hand.retarget.scaling, settings, device
+            )
+            for sm in hand.sides
+        }
+        return res, time.perf_counter() - t0
+
+
+def _dex_config(hand_cfg, side) -> dict:
+    src = hand_cfg["source"]
+    urdf = (REPO / src["root"] / src["dir"] / hand_cfg[side.side]["urdf"]).resolve()
+    n = len(side.retarget.target_links)
+    return {
+        "type": "vector",
+        "urdf_path": str(urdf),
+        "target_joint_names": list(side.actuated),
+        "target_origin_link_names": [side.retarget.origin_link] * n,
+        "target_task_link_names": list(side.retarget.target_links),
+        "target_link_human_indices": [[0] * n, list(side.retarget.human_idx)],
+        "scaling_factor": float(hand_cfg["retarget"]["scaling"]),
+        "low_pass_alpha": float(hand_cfg["retarget"].get("low_pass_alpha", 1.0)),
+    }
+
+
+def run_dex(hand: HandModel, hand_cfg, demo, starts: dict[str, np.ndarray]):
+    """dex-retargeting per frame, both hands; -> {side: (T, J) in our joint order}, seconds; None if absent."""
+    try:
+        from dex_retargeting.retargeting_config import RetargetingConfig
+    except ImportError as e:
+        print(f"dex-retargeting is not installed ({e}); `pip install -e '.[bench]'` adds it (and six)")
+        return None, None
+    builders = {}
+    for sm in hand.sides:
+        rt = RetargetingConfig.from_dict(_dex_config(hand_cfg, sm)).build()
+        order = [rt.joint_names.index(j) for j in sm.joints]
+        full = np.zeros(len(rt.joint_names))
+        full[order] = sm.expand_mimic(starts[sm.side])
+        rt.set_qpos(full)  # the same wrist start as ours for frame 0, then its own warm start
+        builders[sm.side] = (rt, order)
+    out, t0 = {}, time.perf_counter()
+    for sm in hand.sides:
+        rt, order = builders[sm.side]
+        h = np.asarray(demo[f"{sm.side}/joints"], np.float64)
+        idx = np.asarray(sm.retarget.human_idx)
+        q = np.stack([rt.retarget(h[t, idx] - h[t, 0]) for t in range(len(h))])
+        out[sm.side] = q[:, order]
+    return out, time.perf_counter() - t0
+
+
+def errors(
+    hand: HandModel, demo, settings: RetargetSettings, qpos: dict[str, np.ndarray]
+) -> dict[str, dict[str, float]]:
+    out = {}
+    for sm in hand.sides:
+        prob = SideProblem.build(sm, demo[f"{sm.side}/joints"], hand.retarget.scaling, settings)
+        err = prob.tip_errors(torch.as_tensor(qpos[sm.side], dtype=torch.float64)).numpy()
+        out[sm.side] = per_finger_mm(sm, err)
+    return out
+
+
+def _fmt(err: dict[str, dict[str, float]]) -> str:
+    fingers = list(err["left"])
+    mean = np.mean([v for s in SIDES for v in err[s].values()])
+    per = ", ".join(f"{f} {np.mean([err[s][f] for s in SIDES]):.1f}" for f in fingers)
+    return f"mean {mean:.1f} mm ({per})"
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    opts = {a.split("=", 1)[0]: a.split("=", 1)[1] for a in argv if a.split("=", 1)[0] in BENCH_KEYS}
+    cfg = compose([a for a in argv if a.split("=", 1)[0] not in BENCH_KEYS])
+    repeats = int(opts.get("repeats", 3))
+    demo = load(demo_path(cfg), "demo")
+    hand = load_hand(cfg.hand)
+    settings = RetargetSettings.from_cfg(_plain(cfg.retarget))
+    device = resolve_device(str(cfg.retarget.device))
+    threads = int(cfg.retarget.get("threads") or 1)
+    T = demo["obj_pos"].shape[0]
+    cpu = torch.get_num_threads()
+    print(f"clip {demo.meta.get('clip')} ({T} frames), hand {hand.name}, device {device}, torch threads {threads}")
+    run_ours(hand, demo, settings, device, threads)  # warm-up: imports, allocator, chain caches
+    times, res = [], None
+    for _ in range(repeats):
+        res, dt = run_ours(hand, demo, settings, device, threads)
+        times.append(dt)
+    ours_q = {s: r.qpos for s, r in res.items()}
+    ours_err = errors(hand, demo, settings, ours_q)
+    t_ours = statistics.median(times)
+    print(
+        f"ours (batched LM, both hands):     {t_ours:.2f} s  (min {min(times):.2f}, {repeats} runs)  {_fmt(ours_err)}"
+    )
+    if opts.get("dex", "true").lower() != "false":
+        starts = {s: r.x0[0] for s, r in res.items()}
+        dex_q, t_dex = run_dex(hand, _plain(cfg.hand), demo, starts)
+        if dex_q is not None:
+            dex_err = errors(hand, demo, settings, dex_q)
+            per = t_dex / (2 * T) * 1000
+            print(f"dex-retargeting 0.5.0 (per frame): {t_dex:.2f} s  ({per:.1f} ms/frame/hand)  {_fmt(dex_err)}")
+            print(f"speed-up: {t_dex / t_ours:.1f}x")
+    if opts.get("replay", "true").lower() != "false":
+        rs = R.ReplaySettings.from_cfg(_plain(cfg.retarget.get("replay")), str(cfg.sim.backend))
+        model, layout = R.compile_with_layout(hand, object_xml(demo), cfg.sim)
+        q_kin = np.stack([ours_q[s] for s in SIDES], axis=1)
+        R.replay(hand, model, layout, q_kin[:2], R.object_states(demo)[:2], rs)  # warm-up (Warp compiles)
+        _, t_rep = R.replay(hand, model, layout, q_kin, R.object_states(demo), rs)
+        print(f"replay ({T} worlds x {rs.steps} steps, {resolve_backend(rs.backend)}): {t_rep:.2f} s")
+    torch.set_num_threads(cpu)
+
+
+if __name__ == "__main__":
+    main()
