@@ -18,7 +18,7 @@ def make(**kw) -> VirtualControllerCurriculum:
         wait=2,
         gap=3,
         thresholds={"task": 0.6, "contact": 0.1},
-        hard_stop=1000,
+        hard_stop=1.0,
     )
     base.update(kw)
     return VirtualControllerCurriculum(**base)
@@ -65,10 +65,12 @@ def test_floor_and_hard_stop_zero_the_gains():
         c.update(it)
         it += 1
     assert c.kp == 0.0 and c.kv == 0.0 and c.decays == 3  # 400 -> 200 -> 100 -> 50 < 80
-    h = make(hard_stop=5)
-    for it in range(7):
+    h = make(hard_stop=0.5)
+    for it in range(5):
         feed(h, task=0.1)
-        h.update(it)
+        h.update(it, progress=it / 10)
+    assert h.kp == 400.0
+    h.update(7, progress=0.5)
     assert h.kp == 0.0
 
 
@@ -84,10 +86,10 @@ def test_sampled_gains_and_state_round_trip():
 
 
 def test_maniptrans_schedule():
-    s = ManipTransSchedule(final_iter=1000, interval=250)
-    v0, v_end = s.values(0), s.values(5000)
+    s = ManipTransSchedule(final=0.8, interval=0.2)
+    v0, v_end = s.values(0.0), s.values(1.0)
     assert v0["gravity"] == pytest.approx(0.0) and v_end["gravity"] == pytest.approx(9.805)
     assert v0["friction"] == 4.0 and v_end["friction"] == pytest.approx(1.0)
-    assert s.values(499)["friction"] == pytest.approx(4.0 * 0.25**0.25)
-    assert s.update(0) and not s.update(10) and s.update(250)
-    assert exp_schedule(1.0, 0.01, 100, 10, 100) == pytest.approx(0.01)
+    assert s.values(0.39)["friction"] == pytest.approx(4.0 * 0.25**0.25)
+    assert s.update(0, 0.0) and not s.update(1, 0.1) and s.update(2, 0.2)
+    assert exp_schedule(1.0, 0.01, 1.0, 0.1, 1.0) == pytest.approx(0.01)

@@ -58,7 +58,7 @@ def test_killed_run_resumes_where_it_stopped(outputs):
         "method.curriculum.window=2",
         "method.curriculum.thresholds.task=0.0",
         "method.curriculum.min_length_frac=0",
-        "method.curriculum.hard_stop_frac=10",
+        "method.curriculum.hard_stop=10",
     ]
     cmd = [sys.executable, "-m", "src.rl.train", *args]
     run = outputs / "runs/smoke/allegro/lidbox-0-100/ours/seed0-resume"

@@ -4,8 +4,8 @@ name: maniptrans
 learn: true
 curriculum:
   type: maniptrans
-  interval_frac: 0.1    # schedule steps every this fraction of rl.max_iterations
-  final_frac: 0.7       # values reach their final settings at this fraction
+  interval: 0.1         # schedule steps every this fraction of the training budget (iterations or minutes)
+  final: 0.7            # values reach their final settings at this fraction
   gravity: [9.81, 0.005]     # pseudo value g_bar (applied gravity = 9.81 - g_bar)
   friction: [4.0, 1.0]
   eps_finger: [0.1, 0.05]    # m, mean keypoint error that ends an episode

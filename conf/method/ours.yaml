@@ -14,4 +14,4 @@ curriculum:
   gap: 10               # iterations between decays
   min_length_frac: 0.9  # episodes must reach this fraction of the clip
   floor: 0.02           # kp below floor * kp_init -> zero
-  hard_stop_frac: 0.7   # fraction of rl.max_iterations after which the gains are zero
+  hard_stop: 0.7        # fraction of the training budget (iterations or minutes) after which the gains are zero

@@ -2,13 +2,15 @@
 
 `VirtualControllerCurriculum` is Algorithm 1 of the paper (the `ours` method): the virtual object
 controllers start strong and their gains decay by (phi_p, phi_v) whenever the running means of the
-per-step episode rewards pass their thresholds; below a floor they are set to zero; after `hard_stop`
-iterations they are zero regardless. As in the reference, gains are sampled per world and per DoF in
-[lower_ratio * gain, gain] after each decay, there is a wait at the start and after each decay, and a decay
-also needs episodes that reach (nearly) the end of the clip.
+per-step episode rewards pass their thresholds; below a floor they are set to zero; once training has
+used `hard_stop` of its budget (iterations or wall time, whichever is further) they are zero regardless.
+As in the reference, gains are sampled per world and per DoF in [lower_ratio * gain, gain] after each
+decay, there is a wait at the start and after each decay, and a decay also needs episodes that reach
+(nearly) the end of the clip.
 
-`ManipTransSchedule` is the ManipTrans baseline: exponential schedules, stepped every `interval`
-iterations, for gravity (0 -> 9.81), friction (4 -> 1) and the early-termination error thresholds.
+`ManipTransSchedule` is the ManipTrans baseline: exponential schedules for gravity (0 -> 9.81), friction
+(4 -> 1) and the early-termination error thresholds, stepped every `interval` of the training budget and
+final from `final` of it on.
 
 `NoCurriculum` keeps the object free (gains zero) and physics nominal.
 """
@@ -47,7 +49,7 @@ class VirtualControllerCurriculum:
     gap: int = 40  # iterations between decays
     min_length_frac: float = 0.98  # mean episode length / clip length needed for a decay
     floor: float = 0.05  # kp below floor * kp_init -> zero
-    hard_stop: int = 4000  # iteration after which gains are zero
+    hard_stop: float = 0.8  # fraction of the training budget after which gains are zero
     # state
     kp: float = field(init=False)
     kv: float = field(init=False)
@@ -81,9 +83,12 @@ class VirtualControllerCurriculum:
         h = self.history["length"]
         return len(h) == self.window and sum(h) / len(h) >= self.min_length_frac
 
-    def update(self, iteration: int) -> bool:
-        """Advance the state machine; True when the gains changed (the caller resamples them)."""
-        if self.active and iteration >= self.hard_stop:
+    def update(self, iteration: int, progress: float = 0.0) -> bool:
+        """Advance the state machine; True when the gains changed (the caller resamples them).
+
+        `progress` is the fraction of the training budget used so far.
+        """
+        if self.active and progress >= self.hard_stop:
             self.kp = self.kv = 0.0
         elif self.ready(iteration):
             self.kp *= self.decay_kp
@@ -125,10 +130,10 @@ class VirtualControllerCurriculum:
         return {"curriculum/kp": self.kp, "curriculum/kv": self.kv, "curriculum/decays": float(self.decays)}
 
 
-def exp_schedule(start: float, end: float, iteration: int, interval: int, final_iter: int) -> float:
-    """start * (end/start)^(k/K) with k = floor(iteration/interval), K = floor(final_iter/interval), k <= K."""
-    steps = max(1, final_iter // interval)
-    k = min(iteration // interval, steps)
+def exp_schedule(start: float, end: float, progress: float, interval: float, final: float) -> float:
+    """start * (end/start)^(k/K) with k = floor(progress/interval), K = floor(final/interval), k <= K."""
+    steps = max(1, int(final / interval + 1e-9))
+    k = min(int(progress / interval + 1e-9), steps)
     return start * (end / start) ** (k / steps)
 
 
@@ -136,8 +141,8 @@ def exp_schedule(start: float, end: float, iteration: int, interval: int, final_
 class ManipTransSchedule:
     """Exponential schedules of the ManipTrans baseline; values are read with `values(iteration)`."""
 
-    final_iter: int
-    interval: int = 500
+    final: float = 0.7  # fraction of the training budget at which the final values are reached
+    interval: float = 0.1  # fraction of the budget between steps of the schedule
     gravity: tuple[float, float] = (9.81, 0.005)  # pseudo value g_bar: applied gravity = 9.81 - g_bar
     friction: tuple[float, float] = (4.0, 1.0)
     eps_finger: tuple[float, float] = (0.1, 0.05)  # m
@@ -145,17 +150,17 @@ class ManipTransSchedule:
     eps_rot: tuple[float, float] = (1.57, 0.52)  # rad
     last: dict[str, float] = field(init=False, default_factory=dict)
 
-    def values(self, iteration: int) -> dict[str, float]:
+    def values(self, progress: float) -> dict[str, float]:
         v = {
-            name: exp_schedule(*getattr(self, name), iteration, self.interval, self.final_iter)
+            name: exp_schedule(*getattr(self, name), progress, self.interval, self.final)
             for name in ("gravity", "friction", "eps_finger", "eps_pos", "eps_rot")
         }
         v["gravity"] = 9.81 - v["gravity"]
         return v
 
-    def update(self, iteration: int) -> bool:
-        """True when the scheduled values changed at this iteration."""
-        v = self.values(iteration)
+    def update(self, iteration: int, progress: float = 0.0) -> bool:
+        """True when the scheduled values changed."""
+        v = self.values(progress)
         changed = any(not math.isclose(v[k], self.last.get(k, math.nan)) for k in v)
         self.last = v
         return changed

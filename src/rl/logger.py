@@ -100,7 +100,7 @@ def _fmt(v: Any) -> Any:
 def progress_line(r: dict[str, Any]) -> str:
     parts = [
         f"it {r['iteration']:5d}",
-        f"{r.get('env_steps_per_s', 0) / 1e3:7.1f}k steps/s",
+        f"{r.get('env_steps_per_s', 0):9.0f} steps/s",
         f"task {r.get('task', 0):.3f}",
         f"imi {r.get('imitation', 0):.3f}",
         f"bc {r.get('bc', 0):.3f}",

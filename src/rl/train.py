@@ -33,29 +33,27 @@ def job_line(cfg: DictConfig) -> str:
     return f"job hand={cfg.hand.name} clip={cfg.clip.name} method={cfg.method.name} seed={cfg.seed}"
 
 
-def make_curriculum(method: DictConfig, max_iterations: int):
+def make_curriculum(method: DictConfig):
     """The method's curriculum state machine, or None."""
     c = OmegaConf.to_container(method.curriculum, resolve=True)
     kind = c.pop("type")
     if kind == "none":
         return None
     if kind == "virtual_controller":
-        c["hard_stop"] = int(c.pop("hard_stop_frac") * max_iterations)
         return VirtualControllerCurriculum(**c)
     if kind == "maniptrans":
-        interval = max(1, int(c.pop("interval_frac") * max_iterations))
-        final = max(interval, int(c.pop("final_frac") * max_iterations))
-        return ManipTransSchedule(final_iter=final, interval=interval, **{k: tuple(v) for k, v in c.items()})
+        interval, final = c.pop("interval"), c.pop("final")
+        return ManipTransSchedule(final=final, interval=interval, **{k: tuple(v) for k, v in c.items()})
     raise StageError(f"method.curriculum.type '{kind}' is not one of none, virtual_controller, maniptrans")
 
 
-def apply_curriculum(curriculum, env: BimanualEnv, iteration: int, generator: torch.Generator) -> dict[str, float]:
+def apply_curriculum(curriculum, env: BimanualEnv, progress: float, generator: torch.Generator) -> dict[str, float]:
     """Push the curriculum's current settings into the environment; return them for the log."""
     if isinstance(curriculum, VirtualControllerCurriculum):
         env.set_gains(curriculum.sample(env.num_envs, env.device, generator))
         return {"kp": curriculum.kp, "kv": curriculum.kv}
     if isinstance(curriculum, ManipTransSchedule):
-        v = curriculum.values(iteration)
+        v = curriculum.values(progress)
         env.set_gravity(torch.tensor([0.0, 0.0, -v["gravity"]]))
         env.backend.set_friction_scale(v["friction"])
         env.maniptrans_eps = (v["eps_finger"], v["eps_pos"], v["eps_rot"])
@@ -88,7 +86,7 @@ class Trainer:
         self.ppo = PPO(
             self.env.obs_dim, self.env.act_dim, self.env.num_envs, PPOConfig.from_dict(cfg.rl.ppo), self.env.device
         )
-        self.curriculum = make_curriculum(cfg.method, int(cfg.rl.max_iterations))
+        self.curriculum = make_curriculum(cfg.method)
         self.gen = torch.Generator().manual_seed(int(cfg.seed))
         self.iteration, self.env_steps, self.wall = 0, 0, 0.0
         self.best, self.recent_task = -math.inf, deque(maxlen=100)
@@ -130,9 +128,10 @@ class Trainer:
     def run(self) -> None:
         cfg, env = self.cfg, self.env
         logger = Logger(self.run_dir, cfg.logger, resume_from=self.iteration if self.iteration else None)
-        settings = apply_curriculum(self.curriculum, env, self.iteration, self.gen)
-        buffer, obs = make_buffer(env, int(cfg.rl.horizon)), env.observe()
         start, budget = time.perf_counter() - self.wall, 60.0 * float(cfg.rl.max_minutes)
+        self.progress = lambda: max(self.iteration / int(cfg.rl.max_iterations), (time.perf_counter() - start) / budget)
+        settings = apply_curriculum(self.curriculum, env, self.progress(), self.gen)
+        buffer, obs = make_buffer(env, int(cfg.rl.horizon)), env.observe()
         log.info(
             "training %s: %d worlds, obs %d, actions %d, from iteration %d",
             self.run_dir,
@@ -200,8 +199,8 @@ class Trainer:
         if isinstance(c, VirtualControllerCurriculum):
             names = ("task", "imitation", "bc", "contact")
             c.record({k: ep["episode"][:, i] for i, k in enumerate(names)}, ep["length"] + 1, self.env.T)
-        if c is not None and c.update(self.iteration):
-            settings = apply_curriculum(c, self.env, self.iteration, self.gen)
+        if c is not None and c.update(self.iteration, self.progress()):
+            settings = apply_curriculum(c, self.env, self.progress(), self.gen)
             if isinstance(c, VirtualControllerCurriculum):  # the reference resets the best tracker on a change
                 self.best, self.recent_task = -math.inf, deque(maxlen=100)
         if len(self.recent_task) >= min(20, self.recent_task.maxlen) and self._stable_for_best():

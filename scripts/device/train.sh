@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Concurrent training runs on one GPU for <minutes> each: train.sh <minutes> <method>:<clip>[:<hand>] ...
+# Each run logs to its run directory; the CSV logs and eval summaries are copied to $OUT.
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+minutes=$1; shift
+out=${OUT:-outputs/device}; mkdir -p "$out"
+nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
+pids=()
+for spec in "$@"; do
+  IFS=: read -r method clip hand <<< "$spec"
+  hand=${hand:-allegro}
+  tag="$method-$clip-$hand"
+  PYTHONUNBUFFERED=1 python -m src.rl.train hand=$hand clip=$clip method=$method sim=warp \
+    paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} > "$out/$tag.log" 2>&1 &
+  pids+=($!)
+done
+for p in "${pids[@]}"; do wait "$p"; done
+# one archive (the device returns at most 8 files): logs, configs, eval artifacts; no checkpoints
+tar czf "$out/runs.tar.gz" --exclude='*.pt' outputs/runs "$out"/*.log
+for f in outputs/runs/*/*/*/*/seed*/eval/*-eval.csv; do echo "$f: $(tail -n +2 "$f" | cut -d, -f2 | paste -sd' ')"; done
+grep -h "^add_auc=" "$out"/*.log
