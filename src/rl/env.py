@@ -316,7 +316,15 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
 
 
 def resolve_device(name: str) -> torch.device:
-    """`device: auto` -> cuda when available, else cpu."""
-    if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    return torch.device(name)
+    """`device: auto` -> cuda when available, else cpu. In a sweep over several visible GPUs, job n of the
+    sweep takes GPU n mod count, so parallel launchers (hydra/launcher=joblib) put one job on each."""
+    if name != "auto":
+        return torch.device(name)
+    if not torch.cuda.is_available():
+        return torch.device("cpu")
+    count = torch.cuda.device_count()
+    from hydra.core.hydra_config import HydraConfig
+
+    if count > 1 and HydraConfig.initialized() and HydraConfig.get().job.get("num") is not None:
+        return torch.device("cuda", int(HydraConfig.get().job.num) % count)
+    return torch.device("cuda")

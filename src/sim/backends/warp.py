@@ -29,6 +29,7 @@ class WarpBackend(SimBackend):
         njmax: int = 256,
         graph: bool | None = None,
     ):
+        wp.config.quiet = True  # no per-kernel load messages on stdout
         wp.init()
         self.model, self.num_worlds, self.substeps = model, num_worlds, substeps
         wdev = wp.get_device(device or ("cuda:0" if torch.cuda.is_available() else "cpu"))
