@@ -3,8 +3,8 @@
 name: default
 num_envs: ${if_cuda:8192,32}
 horizon: 16                  # steps per world per iteration (reference)
-max_iterations: ${if_cuda:2000,60}
-max_minutes: ${if_cuda:60,12}  # wall-clock budget; training stops at whichever comes first
+max_iterations: ${if_cuda:2000,1000}
+max_minutes: ${if_cuda:60,10}  # wall-clock budget; training stops at whichever comes first
 eval_every: ${if_cuda:50,20}   # iterations between ADD-AUC evaluations (0: only at the end)
 checkpoint_every: 10
 ppo:

@@ -10,12 +10,25 @@ friction) are given a per-world leading dimension before capture and are only wr
 from __future__ import annotations
 
 import mujoco
-import mujoco_warp as mjw
 import numpy as np
 import torch
 import warp as wp
 
-from src.sim.backends.base import SimBackend
+wp.config.quiet = True  # no per-module load messages on stdout (set before warp initialises)
+
+import mujoco_warp as mjw  # noqa: E402
+
+from src.sim.backends.base import SimBackend  # noqa: E402
+
+# overflows after which a world's physics is wrong (contacts or constraint rows were dropped)
+BUFFER_OVERFLOWS = int(
+    mjw.OverflowType.NEFC
+    | mjw.OverflowType.NJMAX_NNZ
+    | mjw.OverflowType.BROADPHASE
+    | mjw.OverflowType.NARROWPHASE
+    | mjw.OverflowType.CCD
+    | mjw.OverflowType.NVMAX
+)
 
 
 class WarpBackend(SimBackend):
@@ -29,7 +42,6 @@ class WarpBackend(SimBackend):
         njmax: int = 256,
         graph: bool | None = None,
     ):
-        wp.config.quiet = True  # no per-kernel load messages on stdout
         wp.init()
         self.model, self.num_worlds, self.substeps = model, num_worlds, substeps
         wdev = wp.get_device(device or ("cuda:0" if torch.cuda.is_available() else "cpu"))
@@ -37,6 +49,8 @@ class WarpBackend(SimBackend):
         self._wdev = wdev
         with wp.ScopedDevice(wdev):
             self.m = mjw.put_model(model, batch_sizes={"geom_friction": num_worlds})
+            # a world that needs more line-search iterations still steps; don't print it every step
+            self.m.opt.warn_overflow = int(self.m.opt.warn_overflow) & ~int(mjw.OverflowType.LS_ITERATIONS)
             g = np.tile(np.asarray(model.opt.gravity, np.float32), (num_worlds, 1))  # (B, 3)
             self.m.opt.gravity = wp.array(g, dtype=wp.vec3)
             self.d = mjw.make_data(model, nworld=num_worlds, nconmax=nconmax, njmax=njmax)
@@ -105,8 +119,8 @@ class WarpBackend(SimBackend):
     def unstable(self) -> torch.Tensor:
         bad = ~(torch.isfinite(self.qpos).all(1) & torch.isfinite(self.qvel).all(1))
         overflow = getattr(self.d, "overflow", None)
-        if overflow is not None:
-            bad |= wp.to_torch(overflow).reshape(self.num_worlds) != 0
+        if overflow is not None:  # dropped contacts or constraints; solver iteration limits are no failure
+            bad |= (wp.to_torch(overflow).reshape(self.num_worlds) & BUFFER_OVERFLOWS) != 0
         return bad
 
 
