@@ -82,7 +82,7 @@ def frames(model: mujoco.MjModel, qpos: np.ndarray, target: np.ndarray, size: tu
     renderer = mujoco.Renderer(model, size[1], size[0])
     cam = mujoco.MjvCamera()
     cam.lookat[:] = target[0, :3]
-    cam.distance, cam.azimuth, cam.elevation = 0.75, 90.0, -25.0
+    cam.distance, cam.azimuth, cam.elevation = 0.6, 90.0, -20.0
     bottom, top = (model.body(f"ghost/{p}").mocapid[0] for p in ("bottom", "top"))
     t = torch.as_tensor(target)
     q_top = quat.mul(t[:, 3:7], quat.about_axis(torch.tensor(HINGE_AXIS), t[:, 7])).numpy()
