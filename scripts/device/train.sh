@@ -15,8 +15,14 @@ for spec in "$@"; do
     paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} > "$out/$tag.log" 2>&1 &
   pids+=($!)
 done
+# copy the CSV logs out every 20 s, so a call cut short still brings its curves back
+( while true; do sleep 20
+    for f in outputs/runs/*/*/*/*/seed*/log.csv; do [ -f "$f" ] && cp "$f" "$out/$(echo "$f" | cut -d/ -f4-6 | tr / -)-log.csv"; done
+  done ) & copier=$!
 for p in "${pids[@]}"; do wait "$p"; done
-# one archive (the device returns at most 8 files): logs, configs, eval artifacts; no checkpoints
-tar czf "$out/runs.tar.gz" --exclude='*.pt' outputs/runs "$out"/*.log
+kill $copier 2>/dev/null
+for f in outputs/runs/*/*/*/*/seed*/log.csv; do cp "$f" "$out/$(echo "$f" | cut -d/ -f4-6 | tr / -)-log.csv"; done
+# one archive (the device returns at most 8 files): configs and eval artifacts; no checkpoints
+tar czf "$out/runs.tar.gz" --exclude='*.pt' outputs/runs
 for f in outputs/runs/*/*/*/*/seed*/eval/*-eval.csv; do echo "$f: $(tail -n +2 "$f" | cut -d, -f2 | paste -sd' ')"; done
 grep -h "^add_auc=" "$out"/*.log
