@@ -75,6 +75,7 @@ env:                  # the environment shared by every method (methods override
     early_task: 0.0     # >0 ends an episode whose running mean task reward falls below it
   observations: {qvel: 0.1, ang_vel: 0.25, lin_vel: 2.0, force: 0.01, clip: 5.0}
   probe_points: 300     # object surface points per part used for fingertip distances
+  stagger: true         # training starts every world at a random frame once, so episodes end out of step
   max_accel: [50.0, 50.0, 50.0, 500.0, 500.0, 500.0, 500.0]  # virtual controller limit per object DoF [m/s^2, rad/s^2]
 
 bench:                # python -m src.sim.bench (num_envs=..., steps=... are short for bench.*)

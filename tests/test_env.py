@@ -89,7 +89,7 @@ def test_reset_subset_leaves_others_untouched(world):
     env.reset(mask)
     after = env.backend.qpos
     assert torch.equal(after[~mask], before[~mask]) and torch.equal(env.t[~mask], t_before[~mask])
-    init = env._init_qpos.to(after.dtype)
+    init = env._init_qpos[0].to(after.dtype)
     assert torch.allclose(after[mask], init.expand(int(mask.sum()), -1)) and (env.t[mask] == 0).all()
 
 
@@ -131,3 +131,18 @@ def test_torchrl_env_specs_and_rollout(world):
     td = env.rollout(T + 5, break_when_any_done=False)  # crosses the end of the clip: resets via _reset
     assert td.batch_size == (3, T + 5)
     assert td["next", "done"].any() and torch.isfinite(td["next", "observation"]).all()
+
+
+def test_stagger_desynchronises_episodes(world):
+    env = make_env(world, B=16)
+    env.stagger(torch.Generator().manual_seed(0))
+    assert len(set(env.t.tolist())) > 8 and not env.counted.any()
+    frame = env.t.clone()
+    torch.testing.assert_close(env.read().obj, env.task.obj[frame])  # each world sits at its frame
+    ends = []
+    for _ in range(T):
+        _, _, done, info = env.step(torch.zeros(env.num_envs, env.act_dim))
+        ends.append(done.nonzero().flatten().tolist())
+        assert not (done & info["counted"]).any()  # the partial first episodes are not counted
+    assert len({tuple(e) for e in ends if e}) > 5  # worlds finish at different steps
+    assert env.counted.all()  # every world has restarted at frame 0

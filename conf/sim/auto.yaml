@@ -21,3 +21,8 @@ scene:
 collision:                # hand geoms always touch the object; these add more pairs (slower)
   hand_self: false        # contacts between links of one hand (adjacent and palm-proximal pairs excluded)
   hand_hand: false        # contacts between the left and the right hand
+warp:                     # MuJoCo Warp buffers per world: too small drops contacts or constraint rows (such a
+                          # world is reset as unstable), too large costs speed; check `overflow` in the bench
+  nconmax: 64             # contacts per world (a pool: one world may use more)
+  njmax: null             # constraint rows per world (hard limit); null: 4 nconmax + 2 nv (pyramidal cones
+                          # make 4 rows per contact; joint limits and couplings add the rest)

@@ -83,6 +83,7 @@ class BimanualEnv:
         self.t = torch.zeros(B, dtype=torch.long, device=dev)
         self.targets = self.task.q_ref_act[0].expand(B, -1, -1).clone()  # (B, 2, A)
         self.ep_sums = torch.zeros(B, len(REWARD_TERMS), device=dev)
+        self.counted = torch.ones(B, dtype=torch.bool, device=dev)  # episode started at frame 0
         self.gravity = torch.tensor(b.model.opt.gravity, dtype=torch.float32, device=dev)
         self.gains = Gains(*(torch.zeros(B, 7, device=dev) for _ in range(2)), torch.zeros(B, 1, device=dev))
         self.maniptrans_eps: tuple[float, float, float] | None = None  # (finger, pos, rot) thresholds
@@ -101,11 +102,12 @@ class BimanualEnv:
 
     # ------------------------------------------------------------------ state in and out of the backend
     def _initial_qpos(self) -> torch.Tensor:
-        """(nq,) the episode start: demo frame 0 for the object, replayed frame 0 for both hands."""
-        qpos = torch.as_tensor(self.backend.model.qpos0, dtype=torch.float32, device=self.device).clone()
-        qpos[self.layout.qpos.flatten()] = self.task.q_ref[0].flatten()
+        """(T, nq) the state an episode starting at frame k begins in: the demo object and the replayed hands."""
+        qpos0 = torch.as_tensor(self.backend.model.qpos0, dtype=torch.float32, device=self.device)
+        qpos = qpos0.expand(self.T, -1).clone()
+        qpos[:, self.layout.qpos.flatten()] = self.task.q_ref.flatten(1)
         if self.layout.obj is not None:
-            qpos[self.layout.obj_qpos] = self.task.obj[0]
+            qpos[:, self.layout.obj_qpos] = self.task.obj
         return qpos
 
     def read(self) -> State:
@@ -126,6 +128,12 @@ class BimanualEnv:
             contact_force=con[..., 1:4].norm(dim=-1),
         )
 
+    def stagger(self, generator: torch.Generator | None = None) -> None:
+        """Restart every world at a random frame, so that episodes end at different steps from then on
+        (worlds in lockstep would give every rollout the same phase of the clip)."""
+        u = torch.rand(self.num_envs, generator=generator).to(self.device)
+        self.reset(torch.ones_like(self.counted), (u * (self.T - 1)).long())
+
     def set_gains(self, gains: Gains) -> None:
         self.gains = gains
 
@@ -134,17 +142,23 @@ class BimanualEnv:
         self.backend.set_gravity(self.gravity)
 
     # ------------------------------------------------------------------------------------ the step
-    def reset(self, mask: torch.Tensor) -> None:
-        """Start new episodes in the worlds of `mask` (B,) bool; others are untouched."""
+    def reset(self, mask: torch.Tensor, start: torch.Tensor | None = None) -> None:
+        """Start new episodes in the worlds of `mask` (B,) bool; others are untouched.
+
+        `start` (B,) long: the demo frame each episode starts at (default 0; a later frame means a partial
+        episode, which `counted` leaves out of the episode statistics).
+        """
         b = self.backend
-        qpos = self._init_qpos.to(b.qpos.dtype).expand(self.num_envs, -1)
+        start = torch.zeros_like(self.t) if start is None else start.to(self.t)
+        qpos = self._init_qpos[start].to(b.qpos.dtype)  # (B, nq)
         b.reset(mask, qpos, torch.zeros_like(b.qvel))
         if self.layout.contacts is not None:  # acceleration-stage sensors are not refreshed by a reset
             idx = self.layout.contacts.flatten()
             b.sensordata[:, idx] = torch.where(mask[:, None], 0.0, b.sensordata[:, idx])
         m = mask[:, None, None]
-        self.targets = torch.where(m, self.task.q_ref_act[0], self.targets)
-        self.t = torch.where(mask, 0, self.t)
+        self.targets = torch.where(m, self.task.q_ref_act[start], self.targets)
+        self.t = torch.where(mask, start, self.t)
+        self.counted = torch.where(mask, start == 0, self.counted)
         self.ep_sums = torch.where(mask[:, None], 0.0, self.ep_sums)
 
     def _apply(self, action: torch.Tensor) -> None:
@@ -226,6 +240,7 @@ class BimanualEnv:
             unstable=unstable,
             length=self.t.clone(),
             episode=self.ep_sums / max(1, self.T - 1),
+            counted=self.counted.clone(),
             obj=s.obj,
         )
         if auto_reset:
@@ -287,9 +302,13 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
     model, layout = compile_scene(hand, object_xml(demo), cfg.sim)
     backend_name = resolve_backend(cfg.sim.backend)
     dev = torch.device(device) if device is not None else resolve_device(cfg.device)
-    backend = make_backend(
-        model, num_envs, backend_name, substeps=cfg.sim.substeps, device=str(dev) if backend_name == "warp" else None
-    )
+    options = {}
+    if backend_name == "warp":
+        w = cfg.sim.get("warp") or {}
+        nconmax = int(w.get("nconmax") or 64)
+        njmax = int(w.get("njmax") or 4 * nconmax + 2 * model.nv)
+        options = {"device": str(dev), "nconmax": nconmax, "njmax": njmax}
+    backend = make_backend(model, num_envs, backend_name, substeps=cfg.sim.substeps, **options)
     dt = cfg.sim.timestep * cfg.sim.substeps
     task = TaskData.from_artifacts(demo, retarget, contacts, hand, dt, backend.device, e["probe_points"])
     a = e["actions"]

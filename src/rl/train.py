@@ -63,7 +63,7 @@ def apply_curriculum(curriculum, env: BimanualEnv, progress: float, generator: t
 
 def finished_episodes(infos: list[dict]) -> dict[str, torch.Tensor]:
     """Per finished episode in this rollout: per-step mean reward terms (E, 4), length (E,), failed (E,)."""
-    done = torch.stack([i["done"] for i in infos])  # (H, N)
+    done = torch.stack([i["done"] & i["counted"] for i in infos])  # (H, N) whole episodes only
     return {
         "episode": torch.stack([i["episode"] for i in infos])[done].cpu(),
         "length": torch.stack([i["length"] for i in infos])[done].cpu(),
@@ -131,6 +131,8 @@ class Trainer:
         start, budget = time.perf_counter() - self.wall, 60.0 * float(cfg.rl.max_minutes)
         self.progress = lambda: max(self.iteration / int(cfg.rl.max_iterations), (time.perf_counter() - start) / budget)
         settings = apply_curriculum(self.curriculum, env, self.progress(), self.gen)
+        if cfg.env.get("stagger", True):
+            env.stagger(self.gen)
         buffer, obs = make_buffer(env, int(cfg.rl.horizon)), env.observe()
         log.info(
             "training %s: %d worlds, obs %d, actions %d, from iteration %d",

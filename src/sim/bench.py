@@ -53,10 +53,15 @@ def time_env(env, steps: int, warmup: int) -> float:
         env.step(actions[i % 8])
     _sync(env.device)
     t0 = time.perf_counter()
+    unstable = torch.zeros((), device=env.device)
     for i in range(steps):
         env.step(actions[i % 8])
+        unstable += env.backend.unstable().sum()
     _sync(env.device)
-    return env.num_envs * steps / (time.perf_counter() - t0)
+    rate = env.num_envs * steps / (time.perf_counter() - t0)
+    share = 100 * unstable.item() / (env.num_envs * steps)
+    log.info("unstable or overflowed worlds: %.3f %% of world-steps", share)
+    return rate
 
 
 def profile_env(env, steps: int) -> dict[str, float]:
