@@ -8,7 +8,8 @@ curriculum:
   decay_kp: 0.8         # phi_p per decay
   decay_kv: 0.8         # phi_v per decay
   lower_ratio: 0.8      # per-world gains sampled in [lower_ratio, 1] x gain after each decay (reference)
-  thresholds: {task: 0.6, imitation: 0.01, bc: 0.01, contact: 0.01}   # sigma per term (reference example)
+  thresholds: {task: 0.5, imitation: 0.01, bc: 0.01, contact: 0.01}   # sigma per term (reference: task 0.6 with its
+                        # milder hinge distance; with the paper's |a - a*| the zero-action policy scores 0.68)
   window: 30            # episodes in each reward deque
   wait: 20              # iterations before the first decay
   gap: 10               # iterations between decays
