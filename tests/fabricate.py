@@ -61,14 +61,9 @@ def lift_trajectory(T: int, lift: float = 0.08, yaw: float = 0.3, hinge: float =
     return pos.astype(np.float32), quat.astype(np.float32), (hinge * s).astype(np.float32)
 
 
-def demo_artifact(path: Path, object_dir: Path, T: int = 60, **traj) -> Path:
-    pos, quat, hinge = lift_trajectory(T, **traj)
-    arrays = {"obj_pos": pos, "obj_quat": quat, "obj_hinge": hinge, "part_points": box_points()}
-    for i, side in enumerate(SIDES):
-        x = -0.15 if i == 0 else 0.15
-        arrays[f"{side}/joints"] = np.tile(np.array([x, -0.1, 1.1], np.float32), (T, 21, 1))
-        arrays[f"{side}/wrist_quat"] = np.tile(np.array([1, 0, 0, 0], np.float32), (T, 1))
-    meta = {
+def demo_meta(object_dir: Path, T: int) -> dict:
+    """The demo meta the pipeline reads, for the test box."""
+    return {
         "clip": f"testbox-0-{T}",
         "object": "testbox",
         "source": "test",
@@ -78,6 +73,16 @@ def demo_artifact(path: Path, object_dir: Path, T: int = 60, **traj) -> Path:
         "hinge_range": [0.0, 2.5],
         "part_names": ["bottom", "top"],
     }
+
+
+def demo_artifact(path: Path, object_dir: Path, T: int = 60, **traj) -> Path:
+    pos, quat, hinge = lift_trajectory(T, **traj)
+    arrays = {"obj_pos": pos, "obj_quat": quat, "obj_hinge": hinge, "part_points": box_points()}
+    for i, side in enumerate(SIDES):
+        x = -0.15 if i == 0 else 0.15
+        arrays[f"{side}/joints"] = np.tile(np.array([x, -0.1, 1.1], np.float32), (T, 21, 1))
+        arrays[f"{side}/wrist_quat"] = np.tile(np.array([1, 0, 0, 0], np.float32), (T, 1))
+    meta = demo_meta(object_dir, T)
     return artifacts.save(path, "demo", arrays, Provenance("data", {"T": T, **traj}), meta)
 
 
@@ -223,14 +228,5 @@ def grasp_demo(path: Path, object_dir: Path, T: int = 40, verts: bool = True) ->
         arrays[f"{side}/wrist_quat"] = np.asarray(Q, np.float32)
         if verts:
             arrays[f"{side}/verts"] = hand_surface(J).astype(np.float32)
-    meta = {
-        "clip": f"testbox-0-{T}",
-        "object": "testbox",
-        "source": "test",
-        "fps": 60,
-        "playback": "demo",
-        "object_asset": str(object_dir),
-        "hinge_range": [0.0, 2.5],
-        "part_names": ["bottom", "top"],
-    }
+    meta = demo_meta(object_dir, T)
     return artifacts.save(path, "demo", arrays, Provenance("data", {"T": T, "grasp": True, "verts": verts}), meta)

@@ -146,3 +146,17 @@ def test_stagger_desynchronises_episodes(world):
         assert not (done & info["counted"]).any()  # the partial first episodes are not counted
     assert len({tuple(e) for e in ends if e}) > 5  # worlds finish at different steps
     assert env.counted.all()  # every world has restarted at frame 0
+
+
+def test_per_world_gravity_and_friction(world):
+    env = make_env(world, B=2, lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)
+    env.set_gains(gains(2, 0.0))
+    env.backend.set_gravity(torch.tensor([[0.0, 0.0, 0.0], [0.0, 0.0, -9.81]]))
+    env.backend.set_friction_scale(torch.tensor([1.0, 0.5]))
+    z0 = env.read().obj[:, 2].clone()
+    for _ in range(20):
+        env.step(torch.zeros(2, env.act_dim))
+    dz = z0 - env.read().obj[:, 2]
+    assert abs(dz[0]) < 1e-3 and dz[1] > 0.05  # weightless in world 0 only
+    m0, m1 = env.backend.models
+    assert (m1.geom_friction[:, 0] == 0.5 * m0.geom_friction[:, 0]).all()

@@ -60,6 +60,8 @@ class CpuBackend(SimBackend):
         self.xfrc_applied = ct[:, c[S.mjSTATE_XFRC_APPLIED]].view(B, model.nbody, 6)
         self.sensordata = torch.from_numpy(self._sensors)[:, -1]
         self._time = st[:, s[S.mjSTATE_TIME]]
+        self._reset_by_mujoco = np.zeros(B, bool)
+        self._friction0 = model.geom_friction[:, 0].copy()  # (ngeom,) before any scaling
         self._refresh_sensors(np.ones(B, bool))
 
     def _run(self, idx: np.ndarray | slice, nstep: int, state_out: np.ndarray, sensor_out: np.ndarray) -> None:
@@ -121,7 +123,7 @@ class CpuBackend(SimBackend):
                 m.opt.gravity[:] = gw
 
     def set_friction_scale(self, scale: torch.Tensor | float) -> None:
-        base = self.model_friction
+        base = self._friction0
         s = torch.as_tensor(scale, dtype=torch.float64).cpu().numpy()
         if s.ndim == 0:
             for m in [self.models] if isinstance(self.models, mujoco.MjModel) else self.models:
@@ -130,14 +132,8 @@ class CpuBackend(SimBackend):
             for m, sw in zip(self._per_world_models(), s, strict=True):
                 m.geom_friction[:, 0] = base * sw
 
-    @property
-    def model_friction(self) -> np.ndarray:
-        if not hasattr(self, "_friction0"):
-            self._friction0 = self.model.geom_friction[:, 0].copy()  # (ngeom,)
-        return self._friction0
-
     def unstable(self) -> torch.Tensor:
-        bad = ~np.isfinite(self.state).all(axis=1) | getattr(self, "_reset_by_mujoco", False)
+        bad = ~np.isfinite(self.state).all(axis=1) | self._reset_by_mujoco
         return torch.from_numpy(np.asarray(bad, bool))
 
     def close(self) -> None:

@@ -122,8 +122,3 @@ class WarpBackend(SimBackend):
         if overflow is not None:  # dropped contacts or constraints; solver iteration limits are no failure
             bad |= (wp.to_torch(overflow).reshape(self.num_worlds) & BUFFER_OVERFLOWS) != 0
         return bad
-
-
-def default_sizes(model: mujoco.MjModel) -> dict[str, int]:
-    """A first guess at per-world contact and constraint buffers; tune with a measured run."""
-    return {"nconmax": int(max(16, 4 * model.ngeom)), "njmax": int(max(64, 12 * model.ngeom))}
