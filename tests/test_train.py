@@ -45,13 +45,14 @@ def test_smoke_training_leaves_artifacts(outputs, method):
 
 @pytest.mark.slow
 def test_killed_run_resumes_where_it_stopped(outputs):
-    args = [
+    # The first run is given far more iterations than it gets before the kill, so the kill always lands
+    # mid-run however fast the machine is; the resumed run is then asked to stop 3 iterations later.
+    common = [
         "rl=smoke",
         "method=ours",
         f"paths.outputs={outputs}",
         "eval.episodes=2",
         "run.tag=-resume",
-        "rl.max_iterations=8",
         "rl.checkpoint_every=1",
         "method.curriculum.wait=1",
         "method.curriculum.gap=1",
@@ -60,7 +61,7 @@ def test_killed_run_resumes_where_it_stopped(outputs):
         "method.curriculum.min_length_frac=0",
         "method.curriculum.hard_stop=10",
     ]
-    cmd = [sys.executable, "-m", "src.rl.train", *args]
+    cmd = [sys.executable, "-m", "src.rl.train", *common, "rl.max_iterations=100000"]
     run = outputs / "runs/smoke/allegro/lidbox-0-100/ours/seed0-resume"
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     deadline = time.time() + 300
@@ -77,21 +78,22 @@ def test_killed_run_resumes_where_it_stopped(outputs):
     proc.wait()
     killed = torch.load(run / "last.pt", weights_only=False)
     k = killed["iteration"]
-    assert 3 <= k < 8
+    assert k >= 3 and not killed["finished"]
+    args = [*common, f"rl.max_iterations={k + 3}"]
     r = run_module("src.rl.train", *args)
     assert r.returncode == 0, r.stderr[-3000:]
     assert f"resuming {run} at iteration {k}" in r.stderr
     final = torch.load(run / "last.pt", weights_only=False)
-    assert final["iteration"] == 8 and final["finished"]
+    assert final["iteration"] == k + 3 and final["finished"]
     assert final["curriculum"]["decays"] >= killed["curriculum"]["decays"]
     with (run / "log.csv").open() as f:
         rows = list(csv.DictReader(f))
-    assert [int(r["iteration"]) for r in rows] == list(range(1, 9))
+    assert [int(r["iteration"]) for r in rows] == list(range(1, k + 4))
     resumed = rows[k]  # first iteration after the checkpoint
     assert float(resumed["kp"]) <= killed["curriculum"]["kp"] + 1e-6
     r = run_module("src.rl.train", *args)  # a finished run is not trained again
     assert r.returncode == 0 and "resuming" in r.stderr
-    assert torch.load(run / "last.pt", weights_only=False)["iteration"] == 8
+    assert torch.load(run / "last.pt", weights_only=False)["iteration"] == k + 3
 
 
 def test_other_config_in_the_same_run_dir_is_refused(outputs, tmp_path):

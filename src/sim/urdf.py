@@ -359,7 +359,9 @@ class SideSpec:
 
 
 def _fmt(values) -> str:
-    return " ".join(f"{float(v):.8g}" for v in np.atleast_1d(values))
+    # Round-off below 1e-9 (a nanometre, or a quaternion component that is zero) is written as 0 so that the
+    # committed MJCF does not depend on the machine's BLAS.
+    return " ".join(f"{float(v) if abs(float(v)) >= 1e-9 else 0.0:.8g}" for v in np.atleast_1d(values))
 
 
 def _diag_inertia(I: np.ndarray, min_moment: float) -> tuple[np.ndarray, np.ndarray]:

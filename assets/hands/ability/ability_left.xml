@@ -48,8 +48,8 @@
               <body name="base" gravcomp="1">
                 <inertial pos="0.02241911 -0.00015798201 -1.319866e-05" quat="0.34577494 0.75723265 0.32966699 -0.4453741" mass="0.2" diaginertia="0.00032814597 0.0010733983 0.0014015429" />
                 <joint name="L_forearm_yaw_link_joint" type="hinge" axis="0 -1 0" armature="0.01" damping="0.1" range="-6.2 6.2" />
-                <geom class="col" type="box" size="0.0031 0.019903319 0.019903319" pos="0 -0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" name="base_col0" />
-                <geom class="vis" type="box" size="0.0031 0.019903319 0.019903319" pos="0 -0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" rgba="0.55 0.57 0.6 1" />
+                <geom class="col" type="box" size="0.0031 0.019903319 0.019903319" pos="0 0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" name="base_col0" />
+                <geom class="vis" type="box" size="0.0031 0.019903319 0.019903319" pos="0 0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" rgba="0.55 0.57 0.6 1" />
                 <site name="wrist_site" class="frame" />
                 <site name="base_site" class="keypoint" />
                 <site name="base_centre" pos="0 0 0.0029" class="centre" />

@@ -48,8 +48,8 @@
               <body name="base" gravcomp="1">
                 <inertial pos="0.02241911 -0.00015798201 -1.319866e-05" quat="0.34577494 0.75723265 0.32966699 -0.4453741" mass="0.2" diaginertia="0.00032814597 0.0010733983 0.0014015429" />
                 <joint name="R_forearm_yaw_link_joint" type="hinge" axis="0 -1 0" armature="0.01" damping="0.1" range="-6.2 6.2" />
-                <geom class="col" type="box" size="0.0031 0.019903319 0.019903319" pos="0 -0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" name="base_col0" />
-                <geom class="vis" type="box" size="0.0031 0.019903319 0.019903319" pos="0 -0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" rgba="0.55 0.57 0.6 1" />
+                <geom class="col" type="box" size="0.0031 0.019903319 0.019903319" pos="0 0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" name="base_col0" />
+                <geom class="vis" type="box" size="0.0031 0.019903319 0.019903319" pos="0 0 0.0029" quat="0.23818577 -0.6657834 -0.23818577 -0.6657834" rgba="0.55 0.57 0.6 1" />
                 <site name="wrist_site" class="frame" />
                 <site name="base_site" class="keypoint" />
                 <site name="base_centre" pos="0 0 0.0029" class="centre" />
@@ -59,7 +59,7 @@
                   <geom class="vis" type="box" size="0.023794837 0.04127377 0.057345454" pos="-0.022033073 -0.0080793262 -0.024421379" quat="0.037773673 0.739238 -0.67127349 0.038629483" rgba="0.55 0.57 0.6 1" />
                   <site name="thumb_base_site" class="keypoint" />
                   <site name="thumb_base_centre" pos="-0.0212455 -0.006907 -0.024662" class="centre" />
-                  <body name="thumb_L1" quat="6.0959583e-17 0.99554554 -0.094281932 -5.7731033e-18" gravcomp="1">
+                  <body name="thumb_L1" quat="0 0.99554554 -0.094281932 0" gravcomp="1">
                     <inertial pos="0.014606 -0.001890854 -0.0031155356" quat="0.89420294 -0.42413488 -0.14289051 -0.0096441594" mass="0.01" diaginertia="1.1440864e-05 7.4271772e-05 8.1479518e-05" />
                     <joint name="thumb_q1" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="-2.0943951 0" />
                     <geom class="col" type="box" size="0.0064893876 0.0072372468 0.0097168908" pos="0.024786777 -0.0028010027 0.010092759" quat="0.43801462 0.058307841 -0.88943017 -0.11686473" name="thumb_L1_col0" />
@@ -68,7 +68,7 @@
                     <geom class="vis" type="box" size="0.0075539676 0.0084441857 0.009743302" pos="0.005077256 0.00061383979 -0.00035197715" quat="0.70421989 0.061953278 0.70452534 -0.062291112" rgba="0.85 0.45 0.3 1" />
                     <site name="thumb_L1_site" class="keypoint" />
                     <site name="thumb_L1_centre" pos="0.013970415 -0.0024149788 0.006260814" class="centre" />
-                    <body name="thumb_L2" pos="0.02782835 1.7436511e-19 0.0147507" quat="0.60876143 0.79335334 2.1287735e-18 1.6334654e-18" gravcomp="1">
+                    <body name="thumb_L2" pos="0.02782835 0 0.0147507" quat="0.60876143 0.79335334 0 0" gravcomp="1">
                       <inertial pos="0.030020522 0.00559476 -0.0041504356" quat="0.97360305 0.15306842 -0.04483946 -0.16326841" mass="0.01" diaginertia="0.00028785504 0.0017089164 0.0018020744" />
                       <joint name="thumb_q2" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 2.0943951" />
                       <geom class="col" type="capsule" size="0.015231485 0.028242141" pos="0.027689845 0.0045188051 0.0044923676" quat="0.70331499 -0.12807978 0.68793094 0.12527821" name="thumb_L2_col0" />

@@ -89,8 +89,8 @@
                           <site name="link_3.0_centre" pos="0 0 0.0047" class="centre" />
                           <body name="link_3.0_tip" pos="0 0 0.0387" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.0168" diaginertia="9.68e-07 9.68e-07 9.68e-07" />
-                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" name="link_3.0_tip_col0" />
-                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" rgba="0.85 0.45 0.3 1" />
+                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" name="link_3.0_tip_col0" />
+                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" rgba="0.85 0.45 0.3 1" />
                             <site name="link_3.0_tip_site" class="keypoint" />
                             <site name="link_3.0_tip_centre" pos="0 -1.2e-05 -0.0115" class="centre" />
                           </body>
@@ -128,8 +128,8 @@
                           <site name="link_7.0_centre" pos="0 0 0.0047" class="centre" />
                           <body name="link_7.0_tip" pos="0 0 0.0387" gravcomp="1">
                             <inertial pos="0 0 0" quat="0.42371644 0.62884538 -0.65171971 -0.016711984" mass="0.0096" diaginertia="3.0406424e-06 4.2252669e-06 7.2659021e-06" />
-                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" name="link_7.0_tip_col0" />
-                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" rgba="0.3 0.6 0.85 1" />
+                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" name="link_7.0_tip_col0" />
+                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" rgba="0.3 0.6 0.85 1" />
                             <site name="link_7.0_tip_site" class="keypoint" />
                             <site name="link_7.0_tip_centre" pos="0 -1.2e-05 -0.0115" class="centre" />
                           </body>
@@ -167,8 +167,8 @@
                           <site name="link_11.0_centre" pos="0 0 0.0047" class="centre" />
                           <body name="link_11.0_tip" pos="0 0 0.0387" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.0168" diaginertia="9.68e-07 9.68e-07 9.68e-07" />
-                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" name="link_11.0_tip_col0" />
-                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" rgba="0.4 0.75 0.4 1" />
+                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" name="link_11.0_tip_col0" />
+                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" rgba="0.4 0.75 0.4 1" />
                             <site name="link_11.0_tip_site" class="keypoint" />
                             <site name="link_11.0_tip_centre" pos="0 -1.2e-05 -0.0115" class="centre" />
                           </body>
@@ -206,8 +206,8 @@
                           <site name="link_15.0_centre" pos="0 0 0.01125" class="centre" />
                           <body name="link_15.0_tip" pos="0 0 0.0543" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.0168" diaginertia="9.68e-07 9.68e-07 9.68e-07" />
-                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" name="link_15.0_tip_col0" />
-                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="-1.4988342e-19 1.3187996e-07 -0.016300015" quat="5.8878467e-17 -0.70710678 -0.70710678 9.8130779e-17" rgba="0.85 0.75 0.3 1" />
+                            <geom class="col" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" name="link_15.0_tip_col0" />
+                            <geom class="vis" type="capsule" size="0.012300044 0.0039999711" pos="0 1.3187996e-07 -0.016300015" quat="0 -0.70710678 -0.70710678 0" rgba="0.85 0.75 0.3 1" />
                             <site name="link_15.0_tip_site" class="keypoint" />
                             <site name="link_15.0_tip_centre" pos="0 -1.2e-05 -0.0115" class="centre" />
                           </body>

@@ -128,7 +128,7 @@
                           <geom class="col" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" name="l_f_link2_4_col0" />
                           <geom class="vis" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" rgba="0.3 0.6 0.85 1" />
                           <site name="l_f_link2_4_site" class="keypoint" />
-                          <site name="l_f_link2_4_centre" pos="0.01560818 -0.0026008789 -9.3132257e-10" class="centre" />
+                          <site name="l_f_link2_4_centre" pos="0.01560818 -0.0026008789 0" class="centre" />
                           <body name="l_f_link2_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="l_f_link2_tip_col0" />
@@ -174,7 +174,7 @@
                           <geom class="col" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" name="l_f_link3_4_col0" />
                           <geom class="vis" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" rgba="0.4 0.75 0.4 1" />
                           <site name="l_f_link3_4_site" class="keypoint" />
-                          <site name="l_f_link3_4_centre" pos="0.01560818 -0.0026008789 -9.3132257e-10" class="centre" />
+                          <site name="l_f_link3_4_centre" pos="0.01560818 -0.0026008789 0" class="centre" />
                           <body name="l_f_link3_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="l_f_link3_tip_col0" />
@@ -196,8 +196,8 @@
                   <body name="l_f_link4_1" pos="0.006966 0.013688 0.1644" quat="0.70710548 0 -0.70710808 0" gravcomp="1">
                     <inertial pos="0.0070021186 -1.0748672e-07 0.00096855788" quat="0.68792336 0.68792105 -0.1635858 0.16360246" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                     <joint name="l_f_joint4_1" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 0.6" />
-                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="l_f_link4_1_col0" />
-                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.85 0.75 0.3 1" />
+                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="l_f_link4_1_col0" />
+                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.85 0.75 0.3 1" />
                     <site name="l_f_link4_1_site" class="keypoint" />
                     <site name="l_f_link4_1_centre" pos="0.0066614337 0 -0.00050000008" class="centre" />
                     <body name="l_f_link4_2" pos="0.017 0 0" quat="0.70710548 -0.70710808 0 0" gravcomp="1">
@@ -220,7 +220,7 @@
                           <geom class="col" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" name="l_f_link4_4_col0" />
                           <geom class="vis" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" rgba="0.85 0.75 0.3 1" />
                           <site name="l_f_link4_4_site" class="keypoint" />
-                          <site name="l_f_link4_4_centre" pos="0.01560818 -0.0026008789 -9.3132257e-10" class="centre" />
+                          <site name="l_f_link4_4_centre" pos="0.01560818 -0.0026008789 0" class="centre" />
                           <body name="l_f_link4_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="l_f_link4_tip_col0" />
@@ -242,8 +242,8 @@
                   <body name="l_f_link5_1" pos="0.006966 0.037988 0.1504" quat="0.70710548 0 -0.70710808 0" gravcomp="1">
                     <inertial pos="0.0070021227 -1.0891509e-07 0.00096855108" quat="0.6879229 0.68792145 -0.16358577 0.16360273" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                     <joint name="l_f_joint5_1" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 0.6" />
-                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="l_f_link5_1_col0" />
-                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.65 0.45 0.8 1" />
+                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="l_f_link5_1_col0" />
+                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 -0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.65 0.45 0.8 1" />
                     <site name="l_f_link5_1_site" class="keypoint" />
                     <site name="l_f_link5_1_centre" pos="0.0066614337 0 -0.00050000008" class="centre" />
                     <body name="l_f_link5_2" pos="0.017 0 0" quat="0.70710548 -0.70710808 0 0" gravcomp="1">
@@ -266,7 +266,7 @@
                           <geom class="col" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" name="l_f_link5_4_col0" />
                           <geom class="vis" type="box" size="0.0098426599 0.01068242 0.021272838" pos="0.015666955 -0.002128078 -1.7715192e-05" quat="0.70684717 0.031698734 0.70639592 -0.019159365" rgba="0.65 0.45 0.8 1" />
                           <site name="l_f_link5_4_site" class="keypoint" />
-                          <site name="l_f_link5_4_centre" pos="0.01560818 -0.0026008789 -9.3132257e-10" class="centre" />
+                          <site name="l_f_link5_4_centre" pos="0.01560818 -0.0026008789 0" class="centre" />
                           <body name="l_f_link5_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="l_f_link5_tip_col0" />

@@ -125,10 +125,10 @@
                         <body name="r_f_link2_4" pos="0.025 0 0" gravcomp="1">
                           <inertial pos="0.016260902 -0.0036968191 3.9726157e-07" quat="0.70082989 -0.70076388 0.09419192 -0.09431511" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                           <joint name="r_f_joint2_4" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 1.3" />
-                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link2_4_col0" />
-                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.3 0.6 0.85 1" />
+                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link2_4_col0" />
+                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.3 0.6 0.85 1" />
                           <site name="r_f_link2_4_site" class="keypoint" />
-                          <site name="r_f_link2_4_centre" pos="0.01560818 -0.0026010103 9.3132257e-10" class="centre" />
+                          <site name="r_f_link2_4_centre" pos="0.01560818 -0.0026010103 0" class="centre" />
                           <body name="r_f_link2_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="r_f_link2_tip_col0" />
@@ -171,10 +171,10 @@
                         <body name="r_f_link3_4" pos="0.025 0 0" gravcomp="1">
                           <inertial pos="0.016260902 -0.0036968191 3.9726157e-07" quat="0.70082989 -0.70076388 0.09419192 -0.09431511" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                           <joint name="r_f_joint3_4" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 1.3" />
-                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link3_4_col0" />
-                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.4 0.75 0.4 1" />
+                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link3_4_col0" />
+                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.4 0.75 0.4 1" />
                           <site name="r_f_link3_4_site" class="keypoint" />
-                          <site name="r_f_link3_4_centre" pos="0.01560818 -0.0026010103 9.3132257e-10" class="centre" />
+                          <site name="r_f_link3_4_centre" pos="0.01560818 -0.0026010103 0" class="centre" />
                           <body name="r_f_link3_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="r_f_link3_tip_col0" />
@@ -196,8 +196,8 @@
                   <body name="r_f_link4_1" pos="0.006966 -0.013688 0.1644" quat="-2.5973435e-06 0.70710548 2.597353e-06 0.70710808" gravcomp="1">
                     <inertial pos="0.007002064 -9.4559958e-08 -0.00096855352" quat="0.68789275 -0.68795174 0.16358689 0.16360107" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                     <joint name="r_f_joint4_1" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 0.6" />
-                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="r_f_link4_1_col0" />
-                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.85 0.75 0.3 1" />
+                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="r_f_link4_1_col0" />
+                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.85 0.75 0.3 1" />
                     <site name="r_f_link4_1_site" class="keypoint" />
                     <site name="r_f_link4_1_centre" pos="0.0066614337 0 0.00050000008" class="centre" />
                     <body name="r_f_link4_2" pos="0.017 0 0" quat="0.70710548 0.70710808 0 0" gravcomp="1">
@@ -217,10 +217,10 @@
                         <body name="r_f_link4_4" pos="0.025 0 0" gravcomp="1">
                           <inertial pos="0.016260902 -0.0036968191 3.9726157e-07" quat="0.70082989 -0.70076388 0.09419192 -0.09431511" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                           <joint name="r_f_joint4_4" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 1.3" />
-                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link4_4_col0" />
-                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.85 0.75 0.3 1" />
+                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link4_4_col0" />
+                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.85 0.75 0.3 1" />
                           <site name="r_f_link4_4_site" class="keypoint" />
-                          <site name="r_f_link4_4_centre" pos="0.01560818 -0.0026010103 9.3132257e-10" class="centre" />
+                          <site name="r_f_link4_4_centre" pos="0.01560818 -0.0026010103 0" class="centre" />
                           <body name="r_f_link4_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="r_f_link4_tip_col0" />
@@ -242,8 +242,8 @@
                   <body name="r_f_link5_1" pos="0.006966 -0.037988 0.1504" quat="-2.5973435e-06 0.70710548 2.597353e-06 0.70710808" gravcomp="1">
                     <inertial pos="0.0070020723 -9.3567743e-08 -0.00096854161" quat="0.68789294 -0.68795133 0.16358743 0.16360141" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                     <joint name="r_f_joint5_1" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 0.6" />
-                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="r_f_link5_1_col0" />
-                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 -8.1579035e-19 0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.65 0.45 0.8 1" />
+                    <geom class="col" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 0.00050000008" quat="0.5 0.5 -0.5 -0.5" name="r_f_link5_1_col0" />
+                    <geom class="vis" type="box" size="0.010100001 0.0104 0.014637375" pos="0.0066614337 0 0.00050000008" quat="0.5 0.5 -0.5 -0.5" rgba="0.65 0.45 0.8 1" />
                     <site name="r_f_link5_1_site" class="keypoint" />
                     <site name="r_f_link5_1_centre" pos="0.0066614337 0 0.00050000008" class="centre" />
                     <body name="r_f_link5_2" pos="0.017 0 0" quat="0.70710548 0.70710808 0 0" gravcomp="1">
@@ -263,10 +263,10 @@
                         <body name="r_f_link5_4" pos="0.025 0 0" gravcomp="1">
                           <inertial pos="0.016260902 -0.0036968191 3.9726157e-07" quat="0.70082989 -0.70076388 0.09419192 -0.09431511" mass="0.01" diaginertia="1e-06 1e-06 1e-06" />
                           <joint name="r_f_joint5_4" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 1.3" />
-                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link5_4_col0" />
-                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 9.3132257e-10" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.65 0.45 0.8 1" />
+                          <geom class="col" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" name="r_f_link5_4_col0" />
+                          <geom class="vis" type="box" size="0.0098000523 0.010681425 0.02127185" pos="0.015666763 -0.0021234252 0" quat="0.70665738 0.025206085 0.70665738 -0.025206085" rgba="0.65 0.45 0.8 1" />
                           <site name="r_f_link5_4_site" class="keypoint" />
-                          <site name="r_f_link5_4_centre" pos="0.01560818 -0.0026010103 9.3132257e-10" class="centre" />
+                          <site name="r_f_link5_4_centre" pos="0.01560818 -0.0026010103 0" class="centre" />
                           <body name="r_f_link5_tip" pos="0.035 -0.004 0" gravcomp="1">
                             <inertial pos="0 0 0" mass="0.001" diaginertia="1e-09 1e-09 1e-09" />
                             <geom class="col" type="sphere" size="0.002" pos="0 0 0" name="r_f_link5_tip_col0" />

@@ -75,7 +75,7 @@
                     <site name="left_hand_z_site" class="keypoint" />
                     <site name="left_hand_z_centre" pos="0 0 0.04192" class="centre" />
                     <body name="left_hand_a" pos="0 0 0.04596" quat="0.32978701 -0.62549432 0.32977909 -0.62549432" gravcomp="1">
-                      <inertial pos="0.240205 0.010733 0.00019" quat="-0 0.028700219 0.99958806 0" mass="0.41222" diaginertia="0.0040880458 0.016831954 0.01796" />
+                      <inertial pos="0.240205 0.010733 0.00019" quat="0 0.028700219 0.99958806 0" mass="0.41222" diaginertia="0.0040880458 0.016831954 0.01796" />
                       <joint name="left_hand_Thumb_Flexion" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="-0.9704 0" />
                       <geom class="col" type="capsule" size="0.01683304 0.023825726" pos="0.023664944 -0.0013439489 4.9199304e-05" quat="0.7060409 0.00047275442 -0.70817074 0.00047418053" name="left_hand_a_col0" />
                       <geom class="vis" type="capsule" size="0.01683304 0.023825726" pos="0.023664944 -0.0013439489 4.9199304e-05" quat="0.7060409 0.00047275442 -0.70817074 0.00047418053" rgba="0.85 0.45 0.3 1" />
@@ -119,17 +119,17 @@
                       <site name="left_hand_virtual_j_site" class="keypoint" />
                       <site name="left_hand_virtual_j_centre" pos="0 0 -0.00321" class="centre" />
                       <body name="left_hand_j" quat="0.70714084 0.70707272 0 0" gravcomp="1">
-                        <inertial pos="0.258283 -0.00154 0" quat="-0 0.025192584 0.99968262 0" mass="0.1377" diaginertia="0.00054092203 0.004119078 0.00426" />
+                        <inertial pos="0.258283 -0.00154 0" quat="0 0.025192584 0.99968262 0" mass="0.1377" diaginertia="0.00054092203 0.004119078 0.00426" />
                         <joint name="left_hand_Ring_Finger" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 0.98175" />
                         <geom class="col" type="capsule" size="0.01031971 0.019026038" pos="0.032238571 6.0578027e-06 2.4505826e-05" quat="0.70766486 0.005864655 0.70649966 -0.0058549987" name="left_hand_j_col0" />
                         <geom class="vis" type="capsule" size="0.01031971 0.019026038" pos="0.032238571 6.0578027e-06 2.4505826e-05" quat="0.70766486 0.005864655 0.70649966 -0.0058549987" rgba="0.3 0.6 0.85 1" />
                         <site name="left_hand_j_site" class="keypoint" />
                         <site name="left_hand_j_centre" pos="0.034937 -0.000113 0" class="centre" />
                         <body name="left_hand_n" pos="0.05004 0 0" gravcomp="1">
-                          <inertial pos="0.166851 -0.00362 0" quat="0.70710678 0.70710678 -0 0" mass="0.04207" diaginertia="0.00019 0.0004 0.00047" />
+                          <inertial pos="0.166851 -0.00362 0" quat="0.70710678 0.70710678 0 0" mass="0.04207" diaginertia="0.00019 0.0004 0.00047" />
                           <joint name="left_hand_j12" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 1.3340019" />
-                          <geom class="col" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 -8.9502408e-10" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" name="left_hand_n_col0" />
-                          <geom class="vis" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 -8.9502408e-10" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" rgba="0.3 0.6 0.85 1" />
+                          <geom class="col" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 0" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" name="left_hand_n_col0" />
+                          <geom class="vis" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 0" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" rgba="0.3 0.6 0.85 1" />
                           <site name="left_hand_n_site" class="keypoint" />
                           <site name="left_hand_n_centre" pos="0.015747 0.000461 0" class="centre" />
                           <body name="left_hand_r" pos="0.032 0 0" gravcomp="1">
@@ -154,7 +154,7 @@
                       <site name="left_hand_virtual_i_site" class="keypoint" />
                       <site name="left_hand_virtual_i_centre" pos="0 0 -0.00321" class="centre" />
                       <body name="left_hand_i" quat="0.70714084 0.70707272 0 0" gravcomp="1">
-                        <inertial pos="0.232293 0.00622 0" quat="-0 0.011228163 0.99993696 0" mass="0.12544" diaginertia="0.00048865237 0.0031613476 0.00328" />
+                        <inertial pos="0.232293 0.00622 0" quat="0 0.011228163 0.99993696 0" mass="0.12544" diaginertia="0.00048865237 0.0031613476 0.00328" />
                         <joint name="left_hand_Pinky" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 0.98175" />
                         <geom class="col" type="capsule" size="0.01057781 0.014778502" pos="0.02934315 0.00093691609 -7.1437956e-06" quat="0.70638293 -0.0074020248 0.70775233 0.0074163743" name="left_hand_i_col0" />
                         <geom class="vis" type="capsule" size="0.01057781 0.014778502" pos="0.02934315 0.00093691609 -7.1437956e-06" quat="0.70638293 -0.0074020248 0.70775233 0.0074163743" rgba="0.3 0.6 0.85 1" />
@@ -197,7 +197,7 @@
                       <site name="left_hand_l_site" class="keypoint" />
                       <site name="left_hand_l_centre" pos="0.0323825 0.000812 5e-07" class="centre" />
                       <body name="left_hand_p" pos="0.04804 0 0" gravcomp="1">
-                        <inertial pos="0.01 0 0" quat="0.70710678 0.70710678 -0 0" mass="0.024" diaginertia="1.0000015e-06 2.0000015e-06 3e-06" />
+                        <inertial pos="0.01 0 0" quat="0.70710678 0.70710678 0 0" mass="0.024" diaginertia="1.0000015e-06 2.0000015e-06 3e-06" />
                         <joint name="left_hand_Index_Finger_Distal" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 1.334" />
                         <geom class="col" type="box" size="0.0084354722 0.0098510615 0.018752234" pos="0.012745729 0.00046717826 -7.9559568e-06" quat="0.49992648 0.49944321 0.5007154 0.49991409" name="left_hand_p_col0" />
                         <geom class="vis" type="box" size="0.0084354722 0.0098510615 0.018752234" pos="0.012745729 0.00046717826 -7.9559568e-06" quat="0.49992648 0.49944321 0.5007154 0.49991409" rgba="0.4 0.75 0.4 1" />
@@ -231,10 +231,10 @@
                       <site name="left_hand_k_site" class="keypoint" />
                       <site name="left_hand_k_centre" pos="0.0333715 0.0008635 0" class="centre" />
                       <body name="left_hand_o" pos="0.05004 0 0" gravcomp="1">
-                        <inertial pos="0.16683 -0.003774 0" quat="0.70710678 0.70710678 -0 0" mass="0.0422" diaginertia="0.0002 0.0004 0.00047" />
+                        <inertial pos="0.16683 -0.003774 0" quat="0.70710678 0.70710678 0 0" mass="0.0422" diaginertia="0.0002 0.0004 0.00047" />
                         <joint name="left_hand_Middle_Finger_Distal" type="hinge" axis="0 0 1" armature="0.01" damping="0.01" range="0 1.334" />
-                        <geom class="col" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 -8.9502408e-10" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" name="left_hand_o_col0" />
-                        <geom class="vis" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 -8.9502408e-10" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" rgba="0.85 0.75 0.3 1" />
+                        <geom class="col" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 0" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" name="left_hand_o_col0" />
+                        <geom class="vis" type="box" size="0.0084319949 0.009800004 0.02173838" pos="0.015749557 0.00044635357 0" quat="0.50158996 -0.50159053 -0.49840438 0.49840498" rgba="0.85 0.75 0.3 1" />
                         <site name="left_hand_o_site" class="keypoint" />
                         <site name="left_hand_o_centre" pos="0.015747 0.000461 0" class="centre" />
                         <body name="left_hand_s" pos="0.032 0 0" gravcomp="1">

@@ -48,8 +48,8 @@
               <body name="left_hand_link" gravcomp="1">
                 <inertial pos="-0.0071839723 -0.0034239552 -0.058483241" quat="0.42230752 0.43256484 0.5510129 -0.57526412" mass="0.52996102" diaginertia="0.00033558702 0.00049176762 0.00067816268" />
                 <joint name="L_forearm_yaw_link_joint" type="hinge" axis="0 -1 0" armature="0.01" damping="0.1" range="-6.2 6.2" />
-                <geom class="col" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 -9.2867482e-05 -0.058975" quat="0 0.71681678 -0.69726158 -0" name="left_hand_link_col0" />
-                <geom class="vis" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 -9.2867482e-05 -0.058975" quat="0 0.71681678 -0.69726158 -0" rgba="0.55 0.57 0.6 1" />
+                <geom class="col" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 -9.2867482e-05 -0.058975" quat="0 0.71681678 -0.69726158 0" name="left_hand_link_col0" />
+                <geom class="vis" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 -9.2867482e-05 -0.058975" quat="0 0.71681678 -0.69726158 0" rgba="0.55 0.57 0.6 1" />
                 <site name="wrist_site" class="frame" />
                 <site name="left_hand_link_site" class="keypoint" />
                 <site name="left_hand_link_centre" pos="-0.003262829 0 -0.058975" class="centre" />
@@ -83,8 +83,8 @@
                 <body name="left_hand_index_bend_link" pos="0.0265 -0.0065 -0.0899" gravcomp="1">
                   <inertial pos="-0.00013454483 -0.00067588406 0.0042085105" quat="0.70531841 0.0089520349 0.70860747 0.017923786" mass="0.067783604" diaginertia="3.3693054e-06 2.0993453e-05 2.1657256e-05" />
                   <joint name="left_hand_index_bend_joint" type="hinge" axis="0 1 0" armature="0.01" damping="0.01" range="-0.175 0.175" />
-                  <geom class="col" type="box" size="0.0079999994 0.012792384 0.034383613" pos="-4.1796905e-19 0.0032293097 0.0068259525" quat="3.0616144e-17 3.996872e-20 0.99999915 -0.0013054775" name="left_hand_index_bend_link_col0" />
-                  <geom class="vis" type="box" size="0.0079999994 0.012792384 0.034383613" pos="-4.1796905e-19 0.0032293097 0.0068259525" quat="3.0616144e-17 3.996872e-20 0.99999915 -0.0013054775" rgba="0.3 0.6 0.85 1" />
+                  <geom class="col" type="box" size="0.0079999994 0.012792384 0.034383613" pos="0 0.0032293097 0.0068259525" quat="0 0 0.99999915 -0.0013054775" name="left_hand_index_bend_link_col0" />
+                  <geom class="vis" type="box" size="0.0079999994 0.012792384 0.034383613" pos="0 0.0032293097 0.0068259525" quat="0 0 0.99999915 -0.0013054775" rgba="0.3 0.6 0.85 1" />
                   <site name="left_hand_index_bend_link_site" class="keypoint" />
                   <site name="left_hand_index_bend_link_centre" pos="0 0.0031999992 0.0068290969" class="centre" />
                   <body name="left_hand_index_rota_link1" pos="0 0 -0.0178" gravcomp="1">

@@ -48,8 +48,8 @@
               <body name="right_hand_link" gravcomp="1">
                 <inertial pos="-0.007139696 0.0034224359 -0.058480673" quat="0.57390253 -0.54947728 -0.43452757 -0.42414195" mass="0.53002514" diaginertia="0.00033582077 0.00049118872 0.00067782036" />
                 <joint name="R_forearm_yaw_link_joint" type="hinge" axis="0 -1 0" armature="0.01" damping="0.1" range="-6.2 6.2" />
-                <geom class="col" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 9.2867482e-05 -0.058975" quat="-0 0.71681678 0.69726158 0" name="right_hand_link_col0" />
-                <geom class="vis" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 9.2867482e-05 -0.058975" quat="-0 0.71681678 0.69726158 0" rgba="0.55 0.57 0.6 1" />
+                <geom class="col" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 9.2867482e-05 -0.058975" quat="0 0.71681678 0.69726158 0" name="right_hand_link_col0" />
+                <geom class="vis" type="box" size="0.024999852 0.046920228 0.058975" pos="-0.0033570811 9.2867482e-05 -0.058975" quat="0 0.71681678 0.69726158 0" rgba="0.55 0.57 0.6 1" />
                 <site name="wrist_site" class="frame" />
                 <site name="right_hand_link_site" class="keypoint" />
                 <site name="right_hand_link_centre" pos="-0.003262829 0 -0.058975" class="centre" />
@@ -73,7 +73,7 @@
                       <geom class="col" type="box" size="0.013040906 0.017798538 0.029962179" pos="0.022095172 -5.2525947e-07 0.0016435436" quat="8.6329609e-06 0.72715662 -9.1445393e-06 0.6864716" name="right_hand_thumb_rota_link2_col0" />
                       <geom class="vis" type="box" size="0.013040906 0.017798538 0.029962179" pos="0.022095172 -5.2525947e-07 0.0016435436" quat="8.6329609e-06 0.72715662 -9.1445393e-06 0.6864716" rgba="0.85 0.45 0.3 1" />
                       <site name="right_hand_thumb_rota_link2_site" class="keypoint" />
-                      <site name="right_hand_thumb_rota_link2_centre" pos="0.02210348 9.3132257e-10 0.0020042905" class="centre" />
+                      <site name="right_hand_thumb_rota_link2_centre" pos="0.02210348 0 0.0020042905" class="centre" />
                       <body name="right_hand_thumb_rota_tip" pos="0.050402455 0 0" gravcomp="1">
                         <site name="right_hand_thumb_rota_tip_site" class="keypoint" />
                       </body>
@@ -83,15 +83,15 @@
                 <body name="right_hand_index_bend_link" pos="0.0265 0.0065 -0.0899" gravcomp="1">
                   <inertial pos="8.084488e-05 0.00067588406 0.0042085105" quat="0.0141362 0.71108429 -0.012724226 -0.70284949" mass="0.067783604" diaginertia="3.3680311e-06 2.0994341e-05 2.1659211e-05" />
                   <joint name="right_hand_index_bend_joint" type="hinge" axis="0 1 0" armature="0.01" damping="0.01" range="-0.175 0.175" />
-                  <geom class="col" type="box" size="0.0079999994 0.012792384 0.034383613" pos="-4.1796905e-19 -0.0032293097 0.0068259525" quat="3.0616144e-17 -3.996872e-20 0.99999915 0.0013054775" name="right_hand_index_bend_link_col0" />
-                  <geom class="vis" type="box" size="0.0079999994 0.012792384 0.034383613" pos="-4.1796905e-19 -0.0032293097 0.0068259525" quat="3.0616144e-17 -3.996872e-20 0.99999915 0.0013054775" rgba="0.3 0.6 0.85 1" />
+                  <geom class="col" type="box" size="0.0079999994 0.012792384 0.034383613" pos="0 -0.0032293097 0.0068259525" quat="0 0 0.99999915 0.0013054775" name="right_hand_index_bend_link_col0" />
+                  <geom class="vis" type="box" size="0.0079999994 0.012792384 0.034383613" pos="0 -0.0032293097 0.0068259525" quat="0 0 0.99999915 0.0013054775" rgba="0.3 0.6 0.85 1" />
                   <site name="right_hand_index_bend_link_site" class="keypoint" />
                   <site name="right_hand_index_bend_link_centre" pos="0 -0.0031999992 0.0068290969" class="centre" />
                   <body name="right_hand_index_rota_link1" pos="0 0 -0.0178" gravcomp="1">
                     <inertial pos="-0.00013976953 -0.00080051734 -0.035603855" quat="0.001718223 -0.71629662 -0.0097254689 0.69772603" mass="0.063021603" diaginertia="4.135005e-06 1.9246134e-05 2.0530145e-05" />
                     <joint name="right_hand_index_joint1" type="hinge" axis="1 0 0" armature="0.01" damping="0.01" range="0 1.92" />
-                    <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" name="right_hand_index_rota_link1_col0" />
-                    <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" rgba="0.3 0.6 0.85 1" />
+                    <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" name="right_hand_index_rota_link1_col0" />
+                    <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" rgba="0.3 0.6 0.85 1" />
                     <site name="right_hand_index_rota_link1_site" class="keypoint" />
                     <site name="right_hand_index_rota_link1_centre" pos="-2.7008355e-08 -0.0029594405 -0.029358596" class="centre" />
                     <body name="right_hand_index_rota_link2" pos="0 0 -0.0558" gravcomp="1">
@@ -110,8 +110,8 @@
                 <body name="right_hand_mid_link1" pos="0.004 0.0065 -0.1082" gravcomp="1">
                   <inertial pos="-0.00013976945 -0.00080051697 -0.035603856" quat="0.0017182028 -0.71629662 -0.0097254688 0.69772603" mass="0.063021601" diaginertia="4.1350047e-06 1.9246133e-05 2.0530144e-05" />
                   <joint name="right_hand_mid_joint1" type="hinge" axis="1 0 0" armature="0.01" damping="0.01" range="0 1.92" />
-                  <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" name="right_hand_mid_link1_col0" />
-                  <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" rgba="0.4 0.75 0.4 1" />
+                  <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" name="right_hand_mid_link1_col0" />
+                  <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" rgba="0.4 0.75 0.4 1" />
                   <site name="right_hand_mid_link1_site" class="keypoint" />
                   <site name="right_hand_mid_link1_centre" pos="-2.7008355e-08 -0.0029594405 -0.029358596" class="centre" />
                   <body name="right_hand_mid_link2" pos="0 0 -0.0558" gravcomp="1">
@@ -129,8 +129,8 @@
                 <body name="right_hand_ring_link1" pos="-0.016 0.0065 -0.1052" gravcomp="1">
                   <inertial pos="-0.00013976959 -0.00080051723 -0.035603855" quat="0.0017182362 -0.71629663 -0.0097254627 0.69772603" mass="0.063021602" diaginertia="4.1350049e-06 1.9246134e-05 2.0530145e-05" />
                   <joint name="right_hand_ring_joint1" type="hinge" axis="1 0 0" armature="0.01" damping="0.01" range="0 1.92" />
-                  <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" name="right_hand_ring_link1_col0" />
-                  <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" rgba="0.85 0.75 0.3 1" />
+                  <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" name="right_hand_ring_link1_col0" />
+                  <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" rgba="0.85 0.75 0.3 1" />
                   <site name="right_hand_ring_link1_site" class="keypoint" />
                   <site name="right_hand_ring_link1_centre" pos="-2.7008355e-08 -0.0029594405 -0.029358596" class="centre" />
                   <body name="right_hand_ring_link2" pos="0 0 -0.0558" gravcomp="1">
@@ -148,8 +148,8 @@
                 <body name="right_hand_pinky_link1" pos="-0.036 0.0065 -0.1022" gravcomp="1">
                   <inertial pos="-0.00013976919 -0.00080051682 -0.035603856" quat="0.0017181606 -0.71629662 -0.0097255019 0.69772604" mass="0.063021599" diaginertia="4.1350046e-06 1.9246132e-05 2.0530143e-05" />
                   <joint name="right_hand_pinky_joint1" type="hinge" axis="1 0 0" armature="0.01" damping="0.01" range="0 1.92" />
-                  <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" name="right_hand_pinky_link1_col0" />
-                  <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 9.184851e-17 1 0" rgba="0.65 0.45 0.8 1" />
+                  <geom class="col" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" name="right_hand_pinky_link1_col0" />
+                  <geom class="vis" type="box" size="0.0081959739 0.01405502 0.037341401" pos="-2.7008355e-08 -0.0029594405 -0.029358596" quat="0 0 1 0" rgba="0.65 0.45 0.8 1" />
                   <site name="right_hand_pinky_link1_site" class="keypoint" />
                   <site name="right_hand_pinky_link1_centre" pos="-2.7008355e-08 -0.0029594405 -0.029358596" class="centre" />
                   <body name="right_hand_pinky_link2" pos="0 0 -0.0558" gravcomp="1">
