@@ -76,7 +76,8 @@ env:                  # the environment shared by every method (methods override
   observations: {qvel: 0.1, ang_vel: 0.25, lin_vel: 2.0, force: 0.01, clip: 5.0}
   probe_points: 300     # object surface points per part used for fingertip distances
   stagger: true         # training starts every world at a random frame once, so episodes end out of step
-  max_accel: [50.0, 50.0, 50.0, 500.0, 500.0, 500.0, 500.0]  # virtual controller limit per object DoF [m/s^2, rad/s^2]
+  virtual_controller:   # welds from each object part to its demonstrated pose (src/sim/virtual_controller.py)
+    impedance: 0.9      # share of the object's dynamics the weld overrides at full strength (0-1)
 
 bench:                # python -m src.sim.bench (num_envs=..., steps=... are short for bench.*)
   num_envs: ${rl.num_envs}

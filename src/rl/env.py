@@ -1,6 +1,7 @@
 """The batched bimanual environment: wires the backend, task targets, actions, rewards and observations.
 
-One `step(action)` is: actions -> PD targets; virtual object controller forces; `substeps` physics steps;
+One `step(action)` is: actions -> PD targets; virtual object controller targets (welds to mocap bodies,
+src/sim/virtual_controller.py) and gravity compensation; `substeps` physics steps;
 rewards and terminations on the new state; finished worlds reset in place; observations. Everything is
 a batched torch operation on the backend's views, with no host synchronisation per step. The pieces
 (src/rl/actions.py, rewards.py, observations.py, src/sim/virtual_controller.py) are pure functions that
@@ -19,10 +20,10 @@ from src.rl import rewards as R
 from src.rl.actions import ActionMap
 from src.rl.curriculum import Gains
 from src.rl.task import TaskData
+from src.sim import virtual_controller as VC
 from src.sim.backends.base import SimBackend
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout
-from src.sim.virtual_controller import gravity_compensation, pd_forces
 
 REWARD_TERMS = ("task", "imitation", "bc", "contact")
 
@@ -71,7 +72,7 @@ class BimanualEnv:
     rewards: RewardConfig
     terminations: TerminationConfig
     scales: O.ObsScales = field(default_factory=O.ObsScales)
-    max_accel: tuple[float, ...] = (50.0, 50.0, 50.0, 500.0, 500.0, 500.0, 500.0)
+    impedance: float = 0.9  # virtual controller weld impedance at full strength (src/sim/virtual_controller.py)
     tip_index: tuple[tuple[int, ...], tuple[int, ...]] | None = None  # keypoint indices of the fingertips
 
     def __post_init__(self) -> None:
@@ -87,7 +88,11 @@ class BimanualEnv:
         self.gravity = torch.tensor(b.model.opt.gravity, dtype=torch.float32, device=dev)
         self.gains = Gains(*(torch.zeros(B, 7, device=dev) for _ in range(2)), torch.zeros(B, 1, device=dev))
         self.maniptrans_eps: tuple[float, float, float] | None = None  # (finger, pos, rot) thresholds
-        self._max_accel = torch.tensor(self.max_accel, device=dev)
+        self._weld_active = torch.zeros(B, 2, dtype=torch.bool, device=dev)
+        if self.layout.obj is not None and self.layout.obj.welds is not None:
+            poses = VC.part_poses(b.model, self.task.obj.cpu().numpy(), self.layout.obj)
+            self._part_poses = torch.as_tensor(poses, dtype=torch.float32, device=dev)  # (T, 2, 7)
+            self._part_vel = VC.pose_velocity(self._part_poses, self.task.dt)  # (T, 2, 6)
         lo = [torch.as_tensor(sm.lower, dtype=torch.float32) for sm in self.hand.sides]
         hi = [torch.as_tensor(sm.upper, dtype=torch.float32) for sm in self.hand.sides]
         self._lower, self._upper = torch.stack(lo).to(dev), torch.stack(hi).to(dev)
@@ -136,6 +141,15 @@ class BimanualEnv:
 
     def set_gains(self, gains: Gains) -> None:
         self.gains = gains
+        welds = self.layout.obj.welds if self.layout.obj is not None else None
+        if welds is None:
+            return
+        solref, solimp, self._weld_active = VC.weld_parameters(gains, self.impedance)
+        b = self.backend
+        ref = torch.as_tensor(b.model.eq_solref, dtype=torch.float32, device=self.device).repeat(self.num_envs, 1, 1)
+        imp = torch.as_tensor(b.model.eq_solimp, dtype=torch.float32, device=self.device).repeat(self.num_envs, 1, 1)
+        ref[:, list(welds)], imp[:, list(welds)] = solref, solimp
+        b.set_equality(ref, imp)
 
     def set_gravity(self, gravity: torch.Tensor) -> None:
         self.gravity = torch.as_tensor(gravity, dtype=torch.float32, device=self.device)
@@ -166,18 +180,17 @@ class BimanualEnv:
         nxt = (self.t + 1).clamp(max=self.T - 1)
         self.targets = self.actions.targets(action.view(B, 2, -1), self.task.q_ref_act[nxt])
         b.ctrl[:, L.ctrl.flatten()] = self.targets.flatten(1).to(b.ctrl.dtype)
-        f = pd_forces(
-            b.qpos.float(),
-            b.qvel.float(),
-            self.task.obj[nxt],
-            self.task.obj_vel[nxt],
-            self.gains,
-            L.obj,
-            self._max_accel,
-        )
-        b.qfrc_applied[:, L.obj_qvel] = f.to(b.qfrc_applied.dtype)
-        g = gravity_compensation(self.gravity, self.gains.strength, L.obj)
+        if L.obj is None:
+            return
+        if L.obj.welds is not None:
+            target = VC.mocap_targets(self._part_poses[nxt], self._part_vel[nxt], self.gains)  # (B, 2, 7)
+            b.mocap_pos[:, L.obj_mocap] = target[..., :3].to(b.mocap_pos.dtype)
+            b.mocap_quat[:, L.obj_mocap] = target[..., 3:].to(b.mocap_quat.dtype)
+            b.eq_active[:, L.obj_welds] = self._weld_active.to(b.eq_active.dtype)
+        g = VC.gravity_compensation(self.gravity, self.gains.strength, L.obj)
         b.xfrc_applied[:, L.obj_bodies, :3] = g.to(b.xfrc_applied.dtype)
+        f = VC.hinge_feedforward(self.task.obj_vel[nxt, 6:], self.gains.strength, L.obj)
+        b.qfrc_applied[:, L.obj_qvel[6:]] = f.to(b.qfrc_applied.dtype)
 
     def reward_terms(self, s: State, action: torch.Tensor) -> dict[str, torch.Tensor]:
         c, t = self.rewards, self.t.clamp(max=self.T - 1)
@@ -271,6 +284,8 @@ def compile_scene(hand: HandModel, object_xml, sim_cfg) -> tuple[mujoco.MjModel,
 
     scene = build_scene(hand, object_xml, sim_cfg)
     add_sensors(scene)
+    if scene.has_object:
+        VC.add_controller_welds(scene.spec)
     model = scene.compile()
     return model, SceneLayout.from_model(model, hand)
 
@@ -306,7 +321,7 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
     if backend_name == "warp":
         w = cfg.sim.get("warp") or {}
         nconmax = int(w.get("nconmax") or 64)
-        njmax = int(w.get("njmax") or 4 * nconmax + 2 * model.nv)
+        njmax = int(w.get("njmax") or 4 * nconmax + 2 * model.nv + 6 * model.neq)
         options = {"device": str(dev), "nconmax": nconmax, "njmax": njmax}
     backend = make_backend(model, num_envs, backend_name, substeps=cfg.sim.substeps, **options)
     dt = cfg.sim.timestep * cfg.sim.substeps
@@ -330,7 +345,15 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
         drop_below=support_top - e["terminations"]["drop_below"], early_task=e["terminations"]["early_task"]
     )
     return BimanualEnv(
-        backend, layout, hand, task, actions, rewards, terms, O.ObsScales(**e["observations"]), tuple(e["max_accel"])
+        backend,
+        layout,
+        hand,
+        task,
+        actions,
+        rewards,
+        terms,
+        O.ObsScales(**e["observations"]),
+        float(e["virtual_controller"]["impedance"]),
     )
 
 

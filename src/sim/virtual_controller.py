@@ -1,14 +1,22 @@
-"""Virtual object controllers: PD forces on the object's 6 base DoF and its hinge toward the demo.
+"""Virtual object controllers: soft weld constraints that pull each object part toward its demonstrated pose.
 
-Gains are mass-normalised (kp in 1/s^2, kv in 1/s): the generalised force on DoF i is
-    f_i = M_ii * clip(kp_i * e_i + kv_i * (v*_i - v_i), -a_max, a_max)
-with M_ii the object's joint-space inertia at rest, e the error to the target (position in world
-frame, rotation as a rotation vector in the body frame, hinge angle) and v* the demonstrated velocity,
-so one set of gains behaves alike on a 5 g lid and a 1 kg box, and the explicit force stays stable at
-the control rate (kp dt^2 << 1). Two feed-forward terms scale with the controller's strength
-(kp / kp_init): gravity compensation, through forces at each part's centre of mass, and the joint damping
-at the demonstrated velocity (a light lid's hinge damping would otherwise dominate its mass-normalised
-PD force). With all gains zero the object is free: no force at all is applied.
+Each part (bottom, top) is welded to a mocap body that is moved along the demonstration, so the controller
+is one of MuJoCo's own constraints: solved implicitly with the contacts at every physics substep, stable at
+any gain the curriculum starts from, and identical on C MuJoCo and MuJoCo Warp. An explicit PD force held
+over a control step cannot do this: once it is stiff enough to hold the object against the hands, it goes
+unstable with a light lid.
+
+Per world, the weld's reference acceleration is `-kv * v - kp * r` (MuJoCo's direct solref `(-kp, -kv)`;
+r is the pose error, v the part's velocity, so kp is in 1/s^2 and kv in 1/s, mass-normalised like a PD on
+the part) and its impedance is `impedance * strength` (strength = kp / kp_init, in [0, 1]). The impedance d
+is how much of the object's own dynamics the constraint overrides: a hand force F moves the part by about
+(1 - d) / (d * kp) * F / m, so the controller weakens smoothly as the curriculum decays both, and with
+zero gains the weld is switched off and the object is free. Gravity compensation, a force at each part's
+centre of mass, scales with the strength too, and so does a feed-forward of the hinge's own damping at the
+demonstrated hinge rate (a light lid's damping torque would otherwise leak through the weld as a lag).
+
+The weld's damping pulls toward zero velocity (mocap bodies do not move in the solver's eyes), which
+makes a moving part lag by kv / kp times its velocity; the mocap target is led by that much.
 """
 
 from __future__ import annotations
@@ -22,17 +30,22 @@ import torch
 from src import quat
 from src.rl.curriculum import Gains
 
+PARTS = ("bottom", "top")
+MOCAP_PREFIX = "controller/"
+WIDTH = 0.001  # m: solimp width; the impedance is constant beyond 1 mm of error
+
 
 @dataclass(frozen=True)
 class ObjectDofs:
-    """Where the object lives in a compiled scene (indices into qpos, qvel, bodies)."""
+    """Where the object lives in a compiled scene (indices into qpos, qvel, bodies, mocap, equalities)."""
 
     qpos: tuple[int, ...]  # 8: root pos (3), root quat wxyz (4), hinge (1)
     qvel: tuple[int, ...]  # 7: root linear vel (world), angular vel (body frame), hinge rate
     bodies: tuple[int, int]  # bottom, top
-    inertia: tuple[float, ...]  # (7,) diagonal of the joint-space inertia at qpos0
-    damping: tuple[float, ...]  # (7,) passive joint damping
     masses: tuple[float, float]
+    hinge_damping: float  # passive damping of the hinge DoF
+    mocap: tuple[int, int] | None  # mocap index of each part's target, None without controller welds
+    welds: tuple[int, int] | None  # equality index of each part's weld
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel, prefix: str = "object/") -> ObjectDofs:
@@ -40,50 +53,101 @@ class ObjectDofs:
         hinge = model.joint(f"{prefix}hinge")
         qpos = tuple(range(root.qposadr[0], root.qposadr[0] + 7)) + (int(hinge.qposadr[0]),)
         qvel = tuple(range(root.dofadr[0], root.dofadr[0] + 6)) + (int(hinge.dofadr[0]),)
-        data = mujoco.MjData(model)
-        mujoco.mj_forward(model, data)
-        full = np.zeros((model.nv, model.nv))
-        mujoco.mj_fullM(model, data, full)
-        inertia = tuple(float(full[i, i]) for i in qvel)
         bodies = (model.body(f"{prefix}bottom").id, model.body(f"{prefix}top").id)
         masses = tuple(float(model.body_mass[b]) for b in bodies)
-        damping = tuple(float(model.dof_damping[i]) for i in qvel)
-        return cls(qpos=qpos, qvel=qvel, bodies=bodies, inertia=inertia, damping=damping, masses=masses)
+        hinge_damping = float(model.dof_damping[hinge.dofadr[0]])
+        mocap = welds = None
+        if model.nmocap and model.neq:
+            try:
+                mocap = tuple(int(model.body_mocapid[model.body(MOCAP_PREFIX + p).id]) for p in PARTS)
+                welds = tuple(model.equality(MOCAP_PREFIX + p).id for p in PARTS)
+            except KeyError:
+                mocap = welds = None
+        return cls(
+            qpos=qpos, qvel=qvel, bodies=bodies, masses=masses, hinge_damping=hinge_damping, mocap=mocap, welds=welds
+        )
 
 
-def object_state(qpos: torch.Tensor, dofs: ObjectDofs) -> torch.Tensor:
-    """(B, nq) -> (B, 8) object pos, quat wxyz, hinge."""
-    return qpos[:, list(dofs.qpos)]
+def add_controller_welds(spec: mujoco.MjSpec, prefix: str = "object/") -> None:
+    """Add a mocap target per object part and a weld from the part to it, inactive until gains are set."""
+    for part in PARTS:
+        spec.worldbody.add_body(name=MOCAP_PREFIX + part, mocap=True)
+        spec.add_equality(
+            name=MOCAP_PREFIX + part,
+            type=mujoco.mjtEq.mjEQ_WELD,
+            objtype=mujoco.mjtObj.mjOBJ_BODY,
+            name1=prefix + part,
+            name2=MOCAP_PREFIX + part,
+            active=False,
+            data=_identity_weld(),
+        )
 
 
-def pd_forces(
-    qpos: torch.Tensor,
-    qvel: torch.Tensor,
-    target: torch.Tensor,
-    target_vel: torch.Tensor,
-    gains: Gains,
-    dofs: ObjectDofs,
-    max_accel: torch.Tensor,
-) -> torch.Tensor:
-    """Generalised PD forces (B, 7) on the object DoFs.
+def _identity_weld() -> list[float]:
+    """Weld data: anchor (3) 0, relative pose (pos 3, quat 4) identity, torque scale 1: frame onto frame."""
+    data = [0.0] * mujoco.mjNEQDATA
+    data[6] = data[10] = 1.0
+    return data
 
-    qpos (B, nq), qvel (B, nv); target (B, 8) pos/quat/hinge; target_vel (B, 7) = linear (world),
-    angular (world), hinge rate; max_accel (7,) acceleration limit per DoF.
-    """
-    s = object_state(qpos, dofs)  # (B, 8)
-    v = qvel[:, list(dofs.qvel)]  # (B, 7)
-    q = s[:, 3:7]
-    e_pos = target[:, :3] - s[:, :3]
-    e_rot = quat.to_axis_angle(quat.mul(quat.conj(q), target[:, 3:7]))  # body frame
-    e_hinge = target[:, 7:] - s[:, 7:]
-    w_target = quat.rotate(quat.conj(q), target_vel[:, 3:6])  # world -> body frame
-    v_target = torch.cat((target_vel[:, :3], w_target, target_vel[:, 6:]), dim=-1)
-    acc = gains.kp * torch.cat((e_pos, e_rot, e_hinge), dim=-1) + gains.kv * (v_target - v)
-    acc = torch.maximum(torch.minimum(acc, max_accel), -max_accel)
-    return acc * acc.new_tensor(dofs.inertia) + gains.strength * acc.new_tensor(dofs.damping) * v_target
+
+def part_poses(model: mujoco.MjModel, states: np.ndarray, dofs: ObjectDofs) -> np.ndarray:
+    """(T, 8) object states -> (T, 2, 7) world pose (pos, quat wxyz) of each part's body frame."""
+    data = mujoco.MjData(model)
+    out = np.zeros((len(states), 2, 7))
+    for t, s in enumerate(np.asarray(states, np.float64)):
+        data.qpos[list(dofs.qpos)] = s
+        mujoco.mj_kinematics(model, data)
+        for i, b in enumerate(dofs.bodies):
+            out[t, i, :3], out[t, i, 3:] = data.xpos[b], data.xquat[b]
+    return out
+
+
+def pose_velocity(poses: torch.Tensor, dt: float) -> torch.Tensor:
+    """(T, P, 7) poses -> (T, P, 6) linear and angular (world) velocity, central differences."""
+    T = poses.shape[0]
+    if T < 2:
+        return poses.new_zeros(*poses.shape[:-1], 6)
+    nxt, prv = torch.cat((poses[1:], poses[-1:])), torch.cat((poses[:1], poses[:-1]))
+    span = torch.full((T, 1, 1), 2 * dt, device=poses.device)
+    span[0] = span[-1] = dt
+    lin = (nxt[..., :3] - prv[..., :3]) / span
+    ang = quat.to_axis_angle(quat.mul(nxt[..., 3:], quat.conj(prv[..., 3:]))) / span
+    return torch.cat((lin, ang), dim=-1)
+
+
+def part_gains(gains: Gains) -> tuple[torch.Tensor, torch.Tensor]:
+    """(B, 7) per-DoF gains -> kp, kv (B, 2) per part: the base's mean for the bottom, the hinge's for the top."""
+    kp = torch.stack((gains.kp[:, :6].mean(1), gains.kp[:, 6]), dim=1)
+    kv = torch.stack((gains.kv[:, :6].mean(1), gains.kv[:, 6]), dim=1)
+    return kp, kv
+
+
+def weld_parameters(gains: Gains, impedance: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """-> solref (B, 2, 2) direct (-kp, -kv), solimp (B, 2, 5) constant impedance, active (B, 2) bool."""
+    kp, kv = part_gains(gains)
+    active = kp > 0
+    solref = torch.stack((-kp, -kv), dim=-1)
+    d = (impedance * gains.strength).clamp(1e-4, 0.9999).expand_as(kp)  # (B, 2)
+    width = torch.full_like(d, WIDTH)
+    solimp = torch.stack((d, d, width, torch.full_like(d, 0.5), torch.full_like(d, 2.0)), dim=-1)
+    return solref, solimp, active
+
+
+def mocap_targets(poses: torch.Tensor, velocity: torch.Tensor, gains: Gains) -> torch.Tensor:
+    """Targets (B, 2, 7) for parts at `poses` (B, 2, 7) moving at `velocity` (B, 2, 6), led by kv / kp."""
+    kp, kv = part_gains(gains)
+    lead = torch.where(kp > 0, kv / kp.clamp(min=1e-6), 0.0)[..., None]  # (B, 2, 1) s
+    pos = poses[..., :3] + lead * velocity[..., :3]
+    rot = quat.mul(quat.from_axis_angle(lead * velocity[..., 3:]), poses[..., 3:])
+    return torch.cat((pos, rot), dim=-1)
 
 
 def gravity_compensation(gravity: torch.Tensor, strength: torch.Tensor, dofs: ObjectDofs) -> torch.Tensor:
     """(B, 2, 3) world forces at the COM of [bottom, top] cancelling `strength` (B, 1) of gravity (3,)."""
     m = gravity.new_tensor(dofs.masses)  # (2,)
     return -strength[:, :, None] * m[None, :, None] * gravity.view(-1, 1, 3)
+
+
+def hinge_feedforward(hinge_rate: torch.Tensor, strength: torch.Tensor, dofs: ObjectDofs) -> torch.Tensor:
+    """(B, 1) generalised force on the hinge cancelling `strength` (B, 1) of its damping at `hinge_rate` (B, 1)."""
+    return strength * dofs.hinge_damping * hinge_rate

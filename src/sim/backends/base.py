@@ -27,6 +27,9 @@ class SimBackend(ABC):
     qfrc_applied: torch.Tensor  # (B, nv) generalized forces, held over the substeps
     xfrc_applied: torch.Tensor  # (B, nbody, 6) world force and torque at each body's COM
     sensordata: torch.Tensor  # (B, nsensordata)
+    mocap_pos: torch.Tensor  # (B, nmocap, 3) world
+    mocap_quat: torch.Tensor  # (B, nmocap, 4) wxyz
+    eq_active: torch.Tensor  # (B, neq) nonzero: the equality constraint is on
 
     @abstractmethod
     def step(self) -> None:
@@ -46,6 +49,10 @@ class SimBackend(ABC):
     @abstractmethod
     def set_friction_scale(self, scale: torch.Tensor | float) -> None:
         """Scale every geom's sliding friction relative to the model's: a float or (B,) per world."""
+
+    @abstractmethod
+    def set_equality(self, solref: torch.Tensor, solimp: torch.Tensor) -> None:
+        """Per-world equality constraint softness: solref (B, neq, 2), solimp (B, neq, 5)."""
 
     @abstractmethod
     def unstable(self) -> torch.Tensor:

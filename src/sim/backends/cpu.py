@@ -1,8 +1,9 @@
 """C MuJoCo backend: all worlds stepped by `mujoco.rollout` on a thread pool, no Python loop per world.
 
 The state of every world lives in one (B, nstate) float64 array (mjSTATE_FULLPHYSICS layout) and the
-inputs in one (B, ncontrol) array (ctrl, qfrc_applied, xfrc_applied); the torch views alias both.
-Per-world gravity or friction make one MjModel copy per world (rollout takes a list of models).
+inputs in one (B, ncontrol) array (ctrl, applied forces, mocap poses, equality switches); the torch views
+alias both. Per-world gravity, friction or constraint softness make one MjModel copy per world (rollout
+takes a list of models).
 """
 
 from __future__ import annotations
@@ -18,7 +19,12 @@ from src.sim.backends.base import SimBackend
 
 STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
 CONTROL_SPEC = (
-    mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_QFRC_APPLIED | mujoco.mjtState.mjSTATE_XFRC_APPLIED
+    mujoco.mjtState.mjSTATE_CTRL
+    | mujoco.mjtState.mjSTATE_QFRC_APPLIED
+    | mujoco.mjtState.mjSTATE_XFRC_APPLIED
+    | mujoco.mjtState.mjSTATE_MOCAP_POS
+    | mujoco.mjtState.mjSTATE_MOCAP_QUAT
+    | mujoco.mjtState.mjSTATE_EQ_ACTIVE
 )
 
 
@@ -58,6 +64,9 @@ class CpuBackend(SimBackend):
         self.ctrl = ct[:, c[S.mjSTATE_CTRL]]
         self.qfrc_applied = ct[:, c[S.mjSTATE_QFRC_APPLIED]]
         self.xfrc_applied = ct[:, c[S.mjSTATE_XFRC_APPLIED]].view(B, model.nbody, 6)
+        self.mocap_pos = ct[:, c[S.mjSTATE_MOCAP_POS]].view(B, model.nmocap, 3)
+        self.mocap_quat = ct[:, c[S.mjSTATE_MOCAP_QUAT]].view(B, model.nmocap, 4)
+        self.eq_active = ct[:, c[S.mjSTATE_EQ_ACTIVE]]
         self.sensordata = torch.from_numpy(self._sensors)[:, -1]
         self._time = st[:, s[S.mjSTATE_TIME]]
         self._reset_by_mujoco = np.zeros(B, bool)
@@ -131,6 +140,11 @@ class CpuBackend(SimBackend):
         else:
             for m, sw in zip(self._per_world_models(), s, strict=True):
                 m.geom_friction[:, 0] = base * sw
+
+    def set_equality(self, solref: torch.Tensor, solimp: torch.Tensor) -> None:
+        ref, imp = (torch.as_tensor(x, dtype=torch.float64).cpu().numpy() for x in (solref, solimp))
+        for m, r, i in zip(self._per_world_models(), ref, imp, strict=True):
+            m.eq_solref[:], m.eq_solimp[:] = r, i
 
     def unstable(self) -> torch.Tensor:
         bad = ~np.isfinite(self.state).all(axis=1) | self._reset_by_mujoco

@@ -2,9 +2,9 @@
 
 The graph holds `substeps` calls of `mujoco_warp.step`; as in C MuJoCo, the sensors are those computed at
 the start of the last substep. After a reset, kinematics and position sensors are recomputed and kept for
-the reset worlds only, so both backends report the same quantities. Model fields that may change at run time (gravity,
-friction) are given a per-world leading dimension before capture and are only written in place after it
-(rebinding a field after capture would be silently ignored by the graph).
+the reset worlds only, so both backends report the same quantities. Model fields that may change at run
+time (gravity, friction, equality softness) are given a per-world leading dimension before capture and
+are only written in place after it (rebinding a field after capture would be silently ignored by the graph).
 """
 
 from __future__ import annotations
@@ -48,7 +48,8 @@ class WarpBackend(SimBackend):
         self.device = torch.device("cuda", wdev.ordinal) if wdev.is_cuda else torch.device("cpu")
         self._wdev = wdev
         with wp.ScopedDevice(wdev):
-            self.m = mjw.put_model(model, batch_sizes={"geom_friction": num_worlds})
+            batched = ("geom_friction", "eq_solref", "eq_solimp") if model.neq else ("geom_friction",)
+            self.m = mjw.put_model(model, batch_sizes=dict.fromkeys(batched, num_worlds))
             # a world that needs more line-search iterations still steps; don't print it every step
             self.m.opt.warn_overflow = int(self.m.opt.warn_overflow) & ~int(mjw.OverflowType.LS_ITERATIONS)
             g = np.tile(np.asarray(model.opt.gravity, np.float32), (num_worlds, 1))  # (B, 3)
@@ -60,6 +61,11 @@ class WarpBackend(SimBackend):
         self.qfrc_applied = t(self.d.qfrc_applied)
         self.xfrc_applied = t(self.d.xfrc_applied).view(num_worlds, model.nbody, 6)
         self.sensordata = t(self.d.sensordata)
+        self.mocap_pos = t(self.d.mocap_pos).view(num_worlds, model.nmocap, 3)
+        self.mocap_quat = t(self.d.mocap_quat).view(num_worlds, model.nmocap, 4)
+        self.eq_active = t(self.d.eq_active).view(num_worlds, model.neq)
+        self._solref = t(self.m.eq_solref).view(num_worlds, model.neq, 2) if model.neq else None
+        self._solimp = t(self.m.eq_solimp).view(num_worlds, model.neq, 5) if model.neq else None
         self._gravity = t(self.m.opt.gravity).view(num_worlds, 3)
         self._friction = t(self.m.geom_friction).view(num_worlds, model.ngeom, 3)
         self._friction0 = self._friction[0, :, 0].clone()  # (ngeom,)
@@ -115,6 +121,10 @@ class WarpBackend(SimBackend):
     def set_friction_scale(self, scale: torch.Tensor | float) -> None:
         s = torch.as_tensor(scale, dtype=torch.float32, device=self.device).reshape(-1, 1)  # (B or 1, 1)
         self._friction[:, :, 0] = self._friction0 * s
+
+    def set_equality(self, solref: torch.Tensor, solimp: torch.Tensor) -> None:
+        self._solref.copy_(torch.as_tensor(solref, dtype=torch.float32, device=self.device))
+        self._solimp.copy_(torch.as_tensor(solimp, dtype=torch.float32, device=self.device))
 
     def unstable(self) -> torch.Tensor:
         bad = ~(torch.isfinite(self.qpos).all(1) & torch.isfinite(self.qvel).all(1))
