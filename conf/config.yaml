@@ -78,6 +78,7 @@ env:                  # the environment shared by every method (methods override
   stagger: true         # training starts every world at a random frame once, so episodes end out of step
   virtual_controller:   # welds from each object part to its demonstrated pose (src/sim/virtual_controller.py)
     impedance: 0.9      # share of the object's dynamics the weld overrides at full strength (0-1)
+    torque_scale: 5.0   # weight of the welds' rotation rows against their position rows (MuJoCo torquescale)
 
 bench:                # python -m src.sim.bench (num_envs=..., steps=... are short for bench.*)
   num_envs: ${rl.num_envs}

@@ -15,9 +15,9 @@ from src.sim.backends.cpu import CpuBackend
 START = np.array([0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.3])  # in the air, lid open by 0.3 rad
 
 
-def box_backend(B: int) -> tuple[CpuBackend, VC.ObjectDofs]:
+def box_backend(B: int, torque_scale: float = 1.0) -> tuple[CpuBackend, VC.ObjectDofs]:
     spec = mujoco.MjSpec.from_string(BOX_XML)
-    VC.add_controller_welds(spec, prefix="")
+    VC.add_controller_welds(spec, prefix="", torque_scale=torque_scale)
     model = spec.compile()
     model.opt.timestep = 1 / 120
     dofs = VC.ObjectDofs.from_model(model, prefix="")
@@ -33,9 +33,11 @@ def gains(strength: list[float], kp0: float = 2500.0, kv0: float = 100.0) -> Gai
     return Gains(kp0 * s.expand(-1, 7), kv0 * s.expand(-1, 7), s)
 
 
-def hold(backend, dofs, g: Gains, steps: int, push: float = 0.0, speed: float = 0.0) -> torch.Tensor:
-    """Drive the welds toward START (moving along x at `speed` m/s) under a `push` N force along y;
-    -> (B,) final distance of the bottom from its target."""
+def hold(
+    backend, dofs, g: Gains, steps: int, push: float = 0.0, speed: float = 0.0, twist: float = 0.0
+) -> torch.Tensor:
+    """Drive the welds toward START (moving along x at `speed` m/s) under a `push` N force along y and a
+    `twist` N m torque about z; -> (B,) final distance of the bottom from its target."""
     B = backend.num_worlds
     solref, solimp, active = VC.weld_parameters(g, impedance=0.9)
     backend.set_equality(solref, solimp)
@@ -53,6 +55,7 @@ def hold(backend, dofs, g: Gains, steps: int, push: float = 0.0, speed: float = 
         backend.eq_active[:, list(dofs.welds)] = active.double()
         backend.xfrc_applied[:, list(dofs.bodies), :3] = VC.gravity_compensation(gravity, g.strength, dofs).double()
         backend.xfrc_applied[:, dofs.bodies[0], 1] += push
+        backend.xfrc_applied[:, dofs.bodies[0], 5] = twist
         backend.step()
     return (backend.qpos[:, list(dofs.qpos[:3])].float() - pose[:, 0, :3]).norm(dim=-1)
 
@@ -77,3 +80,13 @@ def test_lead_cancels_the_lag_behind_a_moving_target():
     backend, dofs = box_backend(1)
     off = hold(backend, dofs, gains([1.0]), steps=60, speed=0.3)
     assert off[0] < 4e-3, off  # at 0.3 m/s; without the lead it trails by 8.4 mm
+
+
+def test_torque_scale_stiffens_the_rotation_rows():
+    turned = []
+    for scale in (1.0, 5.0):
+        backend, dofs = box_backend(1, torque_scale=scale)
+        hold(backend, dofs, gains([0.5]), steps=60, twist=0.25)
+        w = backend.qpos[0, dofs.qpos[3]].abs().clamp(max=1.0)
+        turned.append(float(2 * torch.arccos(w)))
+    assert turned[1] < 0.2 * turned[0], turned  # a 0.25 N m twist at half strength

@@ -277,15 +277,17 @@ class BimanualEnv:
         return O.finalize(parts, self.scales.clip)
 
 
-def compile_scene(hand: HandModel, object_xml, sim_cfg) -> tuple[mujoco.MjModel, SceneLayout]:
-    """Scene with the environment's sensors, compiled, and its layout."""
+def compile_scene(
+    hand: HandModel, object_xml, sim_cfg, torque_scale: float = 1.0
+) -> tuple[mujoco.MjModel, SceneLayout]:
+    """Scene with the environment's sensors and virtual controller welds, compiled, and its layout."""
     from src.sim.layout import add_sensors
     from src.sim.scene import build_scene
 
     scene = build_scene(hand, object_xml, sim_cfg)
     add_sensors(scene)
     if scene.has_object:
-        VC.add_controller_welds(scene.spec)
+        VC.add_controller_welds(scene.spec, torque_scale=torque_scale)
     model = scene.compile()
     return model, SceneLayout.from_model(model, hand)
 
@@ -314,7 +316,8 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
     retarget = artifacts.load(ensure_retarget(cfg), "retarget")
     contacts = artifacts.load(ensure_contacts(cfg), "contacts")
     hand = load_hand(cfg.hand)
-    model, layout = compile_scene(hand, object_xml(demo), cfg.sim)
+    vc = e["virtual_controller"]
+    model, layout = compile_scene(hand, object_xml(demo), cfg.sim, float(vc["torque_scale"]))
     backend_name = resolve_backend(cfg.sim.backend)
     dev = torch.device(device) if device is not None else resolve_device(cfg.device)
     options = {}
@@ -353,7 +356,7 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
         rewards,
         terms,
         O.ObsScales(**e["observations"]),
-        float(e["virtual_controller"]["impedance"]),
+        float(vc["impedance"]),
     )
 
 

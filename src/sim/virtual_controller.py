@@ -68,8 +68,11 @@ class ObjectDofs:
         )
 
 
-def add_controller_welds(spec: mujoco.MjSpec, prefix: str = "object/") -> None:
-    """Add a mocap target per object part and a weld from the part to it, inactive until gains are set."""
+def add_controller_welds(spec: mujoco.MjSpec, prefix: str = "object/", torque_scale: float = 1.0) -> None:
+    """Add a mocap target per object part and a weld from the part to it, inactive until gains are set.
+
+    `torque_scale` weights the welds' rotation rows against their position rows (MuJoCo's torquescale):
+    hand torques on a small object turn it far more readily than hand forces move it."""
     for part in PARTS:
         spec.worldbody.add_body(name=MOCAP_PREFIX + part, mocap=True)
         spec.add_equality(
@@ -79,14 +82,14 @@ def add_controller_welds(spec: mujoco.MjSpec, prefix: str = "object/") -> None:
             name1=prefix + part,
             name2=MOCAP_PREFIX + part,
             active=False,
-            data=_identity_weld(),
+            data=_identity_weld(torque_scale),
         )
 
 
-def _identity_weld() -> list[float]:
-    """Weld data: anchor (3) 0, relative pose (pos 3, quat 4) identity, torque scale 1: frame onto frame."""
+def _identity_weld(torque_scale: float) -> list[float]:
+    """Weld data: anchor (3) 0, relative pose (pos 3, quat 4) identity, then the torque scale."""
     data = [0.0] * mujoco.mjNEQDATA
-    data[6] = data[10] = 1.0
+    data[6], data[10] = 1.0, torque_scale
     return data
 
 
