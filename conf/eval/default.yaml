@@ -6,3 +6,5 @@ tau_max: 0.10            # m, upper end of the ADD thresholds
 thresholds: 101          # points of the stored success curve
 target: null             # run directory or checkpoint to evaluate (the positional argument); null: run.dir
 sweep_dir: null          # heatmap: folder searched for eval artifacts (the positional argument); null: paths.outputs
+solve_marks: [2, 4, 8]   # curves: minutes at which the time-to-solve table reads ADD-AUC
+solve_bar: 0.8           # curves: ADD-AUC counted as solved

@@ -1,6 +1,10 @@
 """Entry `python -m src.eval.curves [dir]`: learning curves of every run under `dir` (default outputs/):
 mean task reward per step and ADD-AUC (when evaluated) against wall time, from each run's `log.csv`.
-Writes `<dir>/figures/curves.png` (printed last)."""
+Wall time counts from the start of the training command, setup included (artifacts, kernel compiles;
+the log's `total_s`). Also the time-to-solve table: per run, the last ADD-AUC evaluated by 2, 4 and 8
+minutes and the first minute at which ADD-AUC reached 0.8 (`eval.solve_marks`, `eval.solve_bar`).
+Writes `<dir>/figures/curves.png` and `<dir>/figures/time-to-solve.md`; prints the table, then the
+figure's path last."""
 
 from __future__ import annotations
 
@@ -9,6 +13,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from src.artifacts import write_text_atomic
 from src.entry import StageError, stage_main
 
 
@@ -28,6 +33,36 @@ def load_runs(root: Path) -> dict[str, list[dict]]:
     return runs
 
 
+def minutes(row: dict) -> float:
+    """Wall minutes of a log row since the training command started (older logs: since training started)."""
+    return float(row.get("total_s") or row["wall_s"]) / 60
+
+
+def time_to_solve(rows: list[dict], marks: tuple[float, ...], bar: float) -> tuple[list[str], float | None]:
+    """-> per mark (min) the last ADD-AUC evaluated by then, or why there is none; and the first minute
+    with ADD-AUC >= bar (None if never)."""
+    evals = [(minutes(r), float(r["add_auc"])) for r in rows if r.get("add_auc")]
+    end = minutes(rows[-1])
+    cells = []
+    for m in marks:
+        done = [v for t, v in evals if t <= m]
+        if m > end + 1e-9:
+            cells.append(f"run ended at {end:.1f} min")
+        else:
+            cells.append(f"{done[-1]:.3f}" if done else "no evaluation yet")
+    return cells, next((t for t, v in evals if v >= bar), None)
+
+
+def solve_table(runs: dict[str, list[dict]], marks: tuple[float, ...], bar: float) -> str:
+    head = "| run | " + " | ".join(f"ADD-AUC at {m:g} min" for m in marks) + f" | minutes to {bar:g} |"
+    lines = [head, "|" + "---|" * (len(marks) + 2)]
+    for label, rows in runs.items():
+        cells, solved = time_to_solve(rows, marks, bar)
+        reached = "not reached" if solved is None else f"{solved:.1f}"
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {reached} |")
+    return "\n".join(lines) + "\n"
+
+
 def draw(runs: dict[str, list[dict]], out: Path) -> Path:
     import matplotlib
 
@@ -36,9 +71,9 @@ def draw(runs: dict[str, list[dict]], out: Path) -> Path:
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
     for label, rows in runs.items():
-        t = [float(r["wall_s"]) / 60 for r in rows]
+        t = [minutes(r) for r in rows]
         a.plot(t, [float(r["task"]) for r in rows], label=label, lw=1.2)
-        ev = [(float(r["wall_s"]) / 60, float(r["add_auc"])) for r in rows if r["add_auc"]]
+        ev = [(minutes(r), float(r["add_auc"])) for r in rows if r["add_auc"]]
         if ev:
             b.plot(*zip(*ev, strict=True), marker="o", ms=3, label=label, lw=1.2)
     a.set(xlabel="wall time (min)", ylabel="task reward per step", ylim=(0, 1))
@@ -58,6 +93,10 @@ def main(cfg: DictConfig) -> Path:
     runs = load_runs(root)
     if not runs:
         raise StageError(f"{root}: no run with a log.csv below it")
+    marks = tuple(float(m) for m in cfg.eval.solve_marks)
+    table = solve_table(runs, marks, float(cfg.eval.solve_bar))
+    print(table, end="", flush=True)
+    write_text_atomic(root / "figures" / "time-to-solve.md", table)
     return draw(runs, root / "figures" / "curves.png")
 
 

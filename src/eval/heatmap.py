@@ -7,6 +7,7 @@ The last line printed is the heatmap PNG.
 from __future__ import annotations
 
 import csv
+import io
 import itertools
 import logging
 import math
@@ -17,7 +18,7 @@ import numpy as np
 from omegaconf import DictConfig
 
 from src import artifacts
-from src.artifacts import ArtifactError
+from src.artifacts import ArtifactError, write_text_atomic
 from src.entry import StageError, stage_main
 
 log = logging.getLogger("heatmap")
@@ -73,13 +74,14 @@ def write_tables(out: Path, methods, hands, clips, cells) -> tuple[Path, Path]:
             v = cells.get((m, h, c))
             row.append(f"{v[0]:.3f} +- {v[1]:.3f} (n={v[2]})" if v else "not run")
         lines.append(f"| {m} | {h} | " + " | ".join(row) + " |")
-    md.write_text("ADD-AUC, mean +- std over seeds (n = seeds).\n\n" + "\n".join(lines) + "\n")
-    with cs.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["method", "hand", "clip", "add_auc_mean", "add_auc_std", "seeds"])
-        for m, h, c in itertools.product(methods, hands, clips):
-            v = cells.get((m, h, c))
-            w.writerow([m, h, c, *(f"{x:.4f}" for x in v[:2]), v[2]] if v else [m, h, c, "", "", 0])
+    write_text_atomic(md, "ADD-AUC, mean +- std over seeds (n = seeds).\n\n" + "\n".join(lines) + "\n")
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["method", "hand", "clip", "add_auc_mean", "add_auc_std", "seeds"])
+    for m, h, c in itertools.product(methods, hands, clips):
+        v = cells.get((m, h, c))
+        w.writerow([m, h, c, *(f"{x:.4f}" for x in v[:2]), v[2]] if v else [m, h, c, "", "", 0])
+    write_text_atomic(cs, buf.getvalue())
     return md, cs
 
 

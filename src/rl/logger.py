@@ -14,6 +14,7 @@ COLUMNS = (
     "iteration",
     "env_steps",
     "wall_s",
+    "total_s",
     "env_steps_per_s",
     "reward",
     "task",

@@ -89,6 +89,7 @@ class Trainer:
         self.curriculum = make_curriculum(cfg.method)
         self.gen = torch.Generator().manual_seed(int(cfg.seed))
         self.iteration, self.env_steps, self.wall = 0, 0, 0.0
+        self.setup = 0.0  # s spent before training by every process of this run (artifacts, kernel compiles)
         self.best, self.recent_task = -math.inf, deque(maxlen=100)
         self.eval_env: BimanualEnv | None = None
         self.finished = False
@@ -100,6 +101,7 @@ class Trainer:
             "iteration": self.iteration,
             "env_steps": self.env_steps,
             "wall": self.wall,
+            "setup": self.setup,
             "best": self.best,
             "recent_task": list(self.recent_task),
             "finished": self.finished,
@@ -114,6 +116,7 @@ class Trainer:
     def restore(self, s: dict) -> None:
         self.ppo.load_state_dict(s["ppo"])
         self.iteration, self.env_steps, self.wall = s["iteration"], s["env_steps"], s["wall"]
+        self.setup = s.get("setup", 0.0)
         self.best, self.finished = s["best"], s["finished"]
         self.recent_task.extend(s["recent_task"])
         if self.curriculum is not None:
@@ -158,6 +161,7 @@ class Trainer:
                 iteration=self.iteration,
                 env_steps=self.env_steps,
                 wall_s=time.perf_counter() - start,
+                total_s=self.setup + time.perf_counter() - start,
                 env_steps_per_s=env.num_envs * int(cfg.rl.horizon) / (t1 - t0),
                 time_collect_s=t1 - t0,
                 time_update_s=t2 - t1,
@@ -260,6 +264,7 @@ def prepare_run_dir(cfg: DictConfig, run_dir: Path) -> dict | None:
 
 
 def train(cfg: DictConfig) -> Path:
+    began = time.perf_counter()
     run_dir = Path(cfg.run.dir)
     state = prepare_run_dir(cfg, run_dir)
     if not cfg.method.learn:
@@ -273,6 +278,7 @@ def train(cfg: DictConfig) -> Path:
         trainer.restore(state)
         log.info("resuming %s at iteration %d", run_dir, trainer.iteration)
     if not trainer.finished:
+        trainer.setup += time.perf_counter() - began  # total_s in log.csv counts it: time to solve includes it
         trainer.run()
     from src.eval.evaluate import evaluate_run
 

@@ -1,0 +1,39 @@
+"""Learning curves and the time-to-solve table, on hand-made logs with known answers."""
+
+from __future__ import annotations
+
+import csv
+
+from conftest import run_module
+
+from src.eval.curves import time_to_solve
+from src.rl.logger import COLUMNS
+
+
+def rows(points: list[tuple[float, str]]) -> list[dict]:
+    """(minutes since the command started, add_auc or '') -> log rows."""
+    return [{"wall_s": str(60 * m - 30), "total_s": str(60 * m), "task": "0.5", "add_auc": a} for m, a in points]
+
+
+def test_time_to_solve_reads_the_last_evaluation_by_each_mark():
+    log = rows([(0.5, ""), (1.0, "0.40"), (1.5, ""), (3.0, "0.70"), (3.5, "0.85"), (5.0, "0.90")])
+    cells, solved = time_to_solve(log, (0.5, 2, 4, 8), 0.8)
+    assert cells == ["no evaluation yet", "0.400", "0.850", "run ended at 5.0 min"]
+    assert solved == 3.5
+    assert time_to_solve(log[:4], (2,), 0.8)[1] is None
+
+
+def test_curves_entry_writes_the_table_and_the_figure(tmp_path):
+    run = tmp_path / "runs" / "a"
+    run.mkdir(parents=True)
+    with (run / "log.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows([(1.0, "0.40"), (2.5, "0.82")]):
+            w.writerow({k: r.get(k, "") for k in COLUMNS})
+    r = run_module("src.eval.curves", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1].endswith("figures/curves.png")
+    table = (tmp_path / "figures" / "time-to-solve.md").read_text()
+    assert "| 0.400 | run ended at 2.5 min | run ended at 2.5 min | 2.5 |" in table
+    assert (tmp_path / "figures" / "curves.png").stat().st_size > 0
