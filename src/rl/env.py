@@ -255,6 +255,7 @@ class BimanualEnv:
             episode=self.ep_sums / max(1, self.T - 1),
             counted=self.counted.clone(),
             obj=s.obj,
+            reward=reward,
         )
         if auto_reset:
             self.reset(done)

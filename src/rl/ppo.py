@@ -39,6 +39,7 @@ class PPOConfig:
     minibatches: int = 4
     max_grad_norm: float = 1.0
     init_log_std: float = 0.0
+    init_mean_scale: float = 0.01  # bound of the uniform init of the action-mean layer's weights
     bounds_coef: float = 1e-4
     normalize_obs: bool = True
     normalize_reward: bool = True
@@ -105,6 +106,11 @@ def make_actor_critic(
 ) -> tuple[ProbabilisticActor, ValueOperator, RunningNorm]:
     norm = RunningNorm(obs_dim, clip=cfg.clip_obs, enabled=cfg.normalize_obs)
     actor_mlp = MLP(in_features=obs_dim, out_features=act_dim, num_cells=list(cfg.hidden), activation_class=nn.ELU)
+    # a near-zero initial mean: the first policy follows the reference (hybrid wrist residuals of 0) instead
+    # of a random offset that grows as the observation statistics settle
+    last = actor_mlp[-1]
+    nn.init.uniform_(last.weight, -cfg.init_mean_scale, cfg.init_mean_scale)
+    nn.init.zeros_(last.bias)
     scale = AddStateIndependentNormalScale(act_dim, scale_lb=1e-4)
     nn.init.constant_(scale.state_independent_scale, cfg.init_log_std)  # exp mapping: log std
     actor = ProbabilisticActor(

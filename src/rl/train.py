@@ -182,7 +182,7 @@ class Trainer:
         self._write_policy_artifact()
 
     def _bookkeeping(self, infos: list[dict], update: dict, settings: dict) -> dict:
-        row = step_means(infos, ("task", "imitation", "bc", "contact", "err_pos", "err_rot", "err_hinge"))
+        row = step_means(infos, ("reward", "task", "imitation", "bc", "contact", "err_pos", "err_rot", "err_hinge"))
         ep = finished_episodes(infos)
         n = len(ep["length"])
         row.update(
