@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Concurrent training runs on one GPU for <minutes> each: train.sh <minutes> <method>:<clip>[:<hand>] ...
-# Each run logs to its run directory; the CSV logs and eval summaries are copied to $OUT.
+# Each run logs to its run directory; the CSV logs, one combined stdout log and eval summaries go to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 minutes=$1; shift
@@ -11,8 +11,9 @@ for spec in "$@"; do
   IFS=: read -r method clip hand <<< "$spec"
   hand=${hand:-allegro}
   tag="$method-$clip-$hand"
-  PYTHONUNBUFFERED=1 python -m src.rl.train hand=$hand clip=$clip method=$method sim=warp \
-    paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} > "$out/$tag.log" 2>&1 &
+  # one combined log with a [tag] on each line: the device brings back at most 8 files
+  ( PYTHONUNBUFFERED=1 python -m src.rl.train hand=$hand clip=$clip method=$method sim=warp \
+      paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} 2>&1 | sed -u "s/^/[$tag] /" >> "$out/train.log" ) &
   pids+=($!)
 done
 # copy the CSV logs out every 20 s, so a call cut short still brings its curves back
@@ -25,4 +26,4 @@ for f in outputs/runs/*/*/*/*/seed*/log.csv; do cp "$f" "$out/$(echo "$f" | cut 
 # one archive (the device returns at most 8 files): configs and eval artifacts; no checkpoints
 tar czf "$out/runs.tar.gz" --exclude='*.pt' outputs/runs
 for f in outputs/runs/*/*/*/*/seed*/eval/*-eval.csv; do echo "$f: $(tail -n +2 "$f" | cut -d, -f2 | paste -sd' ')"; done
-grep -h "^add_auc=" "$out"/*.log
+grep -h "add_auc=" "$out/train.log"
