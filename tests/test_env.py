@@ -121,6 +121,20 @@ def test_warp_cpu_device_agrees_with_c_mujoco(world):
     assert (s_cpu.keypoints - s_warp.keypoints).abs().max() < 2e-3
 
 
+@pytest.mark.slow
+def test_warp_welds_are_per_world(world):
+    pytest.importorskip("mujoco_warp")
+    env = make_env(world, B=2, backend="warp", lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)  # held 10 cm up
+    g = gains(2, 400.0)
+    g.kp[1], g.kv[1], g.strength[1] = 40.0, 2 * math.sqrt(40.0), 0.1  # world 1: a tenth of the strength
+    env.set_gains(g)
+    z0 = env.read().obj[:, 2].clone()
+    for _ in range(30):
+        env.step(torch.zeros(2, env.act_dim))
+    dz = z0 - env.read().obj[:, 2]
+    assert abs(dz[0]) < 0.005 and dz[1] > 0.03, dz  # world 1's soft weld lets it sag, world 0 holds
+
+
 def test_torchrl_env_specs_and_rollout(world):
     from torchrl.envs.utils import check_env_specs
 
