@@ -39,7 +39,7 @@ def hold(
     """Drive the welds toward START (moving along x at `speed` m/s) under a `push` N force along y and a
     `twist` N m torque about z; -> (B,) final distance of the bottom from its target."""
     B = backend.num_worlds
-    solref, solimp, active = VC.weld_parameters(g, impedance=0.9)
+    solref, solimp, active, lead = VC.weld_parameters(g, impedance=0.9)
     backend.set_equality(solref, solimp)
     poses = torch.as_tensor(VC.part_poses(backend.model, START[None], dofs), dtype=torch.float32)  # (1, 2, 7)
     gravity = torch.tensor(backend.model.opt.gravity, dtype=torch.float32)
@@ -49,7 +49,7 @@ def hold(
     for k in range(steps):
         pose = poses.expand(B, -1, -1).clone()
         pose[..., 0] += speed * dt * (k + 1)
-        target = VC.mocap_targets(pose, vel, g)
+        target = VC.mocap_targets(pose, vel, lead)
         backend.mocap_pos[:, list(dofs.mocap)] = target[..., :3].double()
         backend.mocap_quat[:, list(dofs.mocap)] = target[..., 3:].double()
         backend.eq_active[:, list(dofs.welds)] = active.double()

@@ -88,7 +88,8 @@ class BimanualEnv:
         self.gravity = torch.tensor(b.model.opt.gravity, dtype=torch.float32, device=dev)
         self.gains = Gains(*(torch.zeros(B, 7, device=dev) for _ in range(2)), torch.zeros(B, 1, device=dev))
         self.maniptrans_eps: tuple[float, float, float] | None = None  # (finger, pos, rot) thresholds
-        self._weld_active = torch.zeros(B, 2, dtype=torch.bool, device=dev)
+        self._weld_on = torch.zeros(B, 2, dtype=b.eq_active.dtype, device=dev)  # (B, 2) as the backend stores it
+        self._lead = torch.zeros(B, 2, 1, device=dev)  # (B, 2, 1) s
         if self.layout.obj is not None and self.layout.obj.welds is not None:
             poses = VC.part_poses(b.model, self.task.obj.cpu().numpy(), self.layout.obj)
             self._part_poses = torch.as_tensor(poses, dtype=torch.float32, device=dev)  # (T, 2, 7)
@@ -144,8 +145,9 @@ class BimanualEnv:
         welds = self.layout.obj.welds if self.layout.obj is not None else None
         if welds is None:
             return
-        solref, solimp, self._weld_active = VC.weld_parameters(gains, self.impedance)
         b = self.backend
+        solref, solimp, active, self._lead = VC.weld_parameters(gains, self.impedance)
+        self._weld_on = active.to(b.eq_active.dtype)
         ref = torch.as_tensor(b.model.eq_solref, dtype=torch.float32, device=self.device).repeat(self.num_envs, 1, 1)
         imp = torch.as_tensor(b.model.eq_solimp, dtype=torch.float32, device=self.device).repeat(self.num_envs, 1, 1)
         ref[:, list(welds)], imp[:, list(welds)] = solref, solimp
@@ -183,10 +185,10 @@ class BimanualEnv:
         if L.obj is None:
             return
         if L.obj.welds is not None:
-            target = VC.mocap_targets(self._part_poses[nxt], self._part_vel[nxt], self.gains)  # (B, 2, 7)
+            target = VC.mocap_targets(self._part_poses[nxt], self._part_vel[nxt], self._lead)  # (B, 2, 7)
             b.mocap_pos[:, L.obj_mocap] = target[..., :3].to(b.mocap_pos.dtype)
             b.mocap_quat[:, L.obj_mocap] = target[..., 3:].to(b.mocap_quat.dtype)
-            b.eq_active[:, L.obj_welds] = self._weld_active.to(b.eq_active.dtype)
+            b.eq_active[:, L.obj_welds] = self._weld_on  # every step: a reset clears it
         g = VC.gravity_compensation(self.gravity, self.gains.strength, L.obj)
         b.xfrc_applied[:, L.obj_bodies, :3] = g.to(b.xfrc_applied.dtype)
         f = VC.hinge_feedforward(self.task.obj_vel[nxt, 6:], self.gains.strength, L.obj)

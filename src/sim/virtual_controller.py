@@ -125,21 +125,21 @@ def part_gains(gains: Gains) -> tuple[torch.Tensor, torch.Tensor]:
     return kp, kv
 
 
-def weld_parameters(gains: Gains, impedance: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-    """-> solref (B, 2, 2) direct (-kp, -kv), solimp (B, 2, 5) constant impedance, active (B, 2) bool."""
+def weld_parameters(gains: Gains, impedance: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+    """-> solref (B, 2, 2) direct (-kp, -kv), solimp (B, 2, 5) constant impedance, active (B, 2) bool, and
+    the lead (B, 2, 1) s of the mocap targets: kv / kp, the lag the weld's damping would leave."""
     kp, kv = part_gains(gains)
     active = kp > 0
     solref = torch.stack((-kp, -kv), dim=-1)
     d = (impedance * gains.strength).clamp(1e-4, 0.9999).expand_as(kp)  # (B, 2)
     width = torch.full_like(d, WIDTH)
     solimp = torch.stack((d, d, width, torch.full_like(d, 0.5), torch.full_like(d, 2.0)), dim=-1)
-    return solref, solimp, active
+    lead = torch.where(active, kv / kp.clamp(min=1e-6), 0.0)[..., None]
+    return solref, solimp, active, lead
 
 
-def mocap_targets(poses: torch.Tensor, velocity: torch.Tensor, gains: Gains) -> torch.Tensor:
-    """Targets (B, 2, 7) for parts at `poses` (B, 2, 7) moving at `velocity` (B, 2, 6), led by kv / kp."""
-    kp, kv = part_gains(gains)
-    lead = torch.where(kp > 0, kv / kp.clamp(min=1e-6), 0.0)[..., None]  # (B, 2, 1) s
+def mocap_targets(poses: torch.Tensor, velocity: torch.Tensor, lead: torch.Tensor) -> torch.Tensor:
+    """Targets (B, 2, 7) for parts at `poses` (B, 2, 7) moving at `velocity` (B, 2, 6), led by `lead` (B, 2, 1) s."""
     pos = poses[..., :3] + lead * velocity[..., :3]
     rot = quat.mul(quat.from_axis_angle(lead * velocity[..., 3:]), poses[..., 3:])
     return torch.cat((pos, rot), dim=-1)
