@@ -21,6 +21,10 @@ def test_time_to_solve_reads_the_last_evaluation_by_each_mark():
     assert cells == ["no evaluation yet", "0.400", "0.850", "run ended at 5.0 min"]
     assert solved == 3.5
     assert time_to_solve(log[:4], (2,), 0.8)[1] is None
+    # a shared one-off startup of 1.5 min shifts every reading: by 4 min only the 0.40 evaluation is done
+    cells, solved = time_to_solve(log, (2, 4), 0.8, startup_s=90.0)
+    assert cells == ["no evaluation yet", "0.400"]
+    assert solved == 5.0
 
 
 def test_curves_entry_writes_the_table_and_the_figure(tmp_path):

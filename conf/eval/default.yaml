@@ -8,3 +8,4 @@ target: null             # run directory or checkpoint to evaluate (the position
 sweep_dir: null          # heatmap: folder searched for eval artifacts (the positional argument); null: paths.outputs
 solve_marks: [2, 4, 8]   # curves: minutes at which the time-to-solve table reads ADD-AUC
 solve_bar: 0.8           # curves: ADD-AUC counted as solved
+startup_s: 0.0           # curves: s added to every run's wall time (a one-off kernel build the runs shared)

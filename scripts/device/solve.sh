@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# Time to solve (one GPU): solve.sh <clip> [minutes=8] [methods=ours task_aux objdex] [hand=allegro]
+# Time to solve (one GPU): solve.sh "<clip> [<clip> ...]" [minutes=8] [methods=ours task_aux objdex] [hand=allegro]
 # First builds the MuJoCo Warp kernels once (timed: a fresh machine pays this before any run), then
-# trains the methods side by side for <minutes> each with frequent evaluation, and writes the
-# time-to-solve table (ADD-AUC at 2, 4, 8 minutes of total_s; minutes to 0.8) to $OUT.
+# trains every (method, clip) side by side for <minutes> of training each (setup not counted) with
+# frequent evaluation, and writes the time-to-solve table (ADD-AUC at 2, 4, 8 minutes of wall time, the
+# kernel build included; minutes to 0.8) to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
-clip=$1; minutes=${2:-8}; methods=${3:-"ours task_aux objdex"}; hand=${4:-allegro}
+clips=$1; minutes=${2:-8}; methods=${3:-"ours task_aux objdex"}; hand=${4:-allegro}
 out=${OUT:-outputs/device}; mkdir -p "$out"
 SECONDS=0
-python -m src.sim.bench hand=$hand clip=$clip sim=warp num_envs=64 steps=5 bench.warmup=1 \
+python -m src.sim.bench hand=$hand clip=${clips%% *} sim=warp num_envs=64 steps=5 bench.warmup=1 \
   paths.cache=outputs/devcache > /tmp/compile.log 2>&1 || { tail -20 /tmp/compile.log; exit 1; }
-echo "kernel build and scene ($hand, $clip, first build on this machine): ${SECONDS} s" | tee "$out/solve.txt"
-specs=(); for m in $methods; do specs+=("$m:$clip:$hand"); done
+compile_s=$SECONDS
+echo "kernel build and scene ($hand, ${clips%% *}, first build on this machine): ${compile_s} s" | tee "$out/solve.txt"
+specs=(); for c in $clips; do for m in $methods; do specs+=("$m:$c:$hand"); done; done
 EXTRA="${EXTRA:-rl.eval_every=10}" bash scripts/device/train.sh "$minutes" "${specs[@]}"
-# the table (the curves figure is redrawn here from the logs in runs.tar.gz)
-python -m src.eval.curves outputs/runs | tee -a "$out/solve.txt"
+# the table (the curves figure is redrawn here from the logs in logs.tar.gz)
+python -m src.eval.curves outputs/runs eval.startup_s=$compile_s | tee -a "$out/solve.txt"

@@ -16,13 +16,13 @@ for spec in "$@"; do
       paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} 2>&1 | sed -u "s/^/[$tag] /" >> "$out/train.log" ) &
   pids+=($!)
 done
-# copy the CSV logs out every 20 s, so a call cut short still brings its curves back
-( while true; do sleep 20
-    for f in outputs/runs/*/*/*/*/seed*/log.csv; do [ -f "$f" ] && cp "$f" "$out/$(echo "$f" | cut -d/ -f4-6 | tr / -)-log.csv"; done
-  done ) & copier=$!
+# pack the CSV logs into $OUT every 20 s (one file, however many runs), so a call cut short still
+# brings its curves back
+logs() { tar czf "$out/logs.tmp" outputs/runs/*/*/*/*/seed*/log.csv 2>/dev/null && mv "$out/logs.tmp" "$out/logs.tar.gz"; }
+( while true; do sleep 20; logs; done ) & copier=$!
 for p in "${pids[@]}"; do wait "$p"; done
 kill $copier 2>/dev/null
-for f in outputs/runs/*/*/*/*/seed*/log.csv; do cp "$f" "$out/$(echo "$f" | cut -d/ -f4-6 | tr / -)-log.csv"; done
+logs
 # one archive (the device returns at most 8 files): configs and eval artifacts; no checkpoints
 tar czf "$out/runs.tar.gz" --exclude='*.pt' outputs/runs
 for f in outputs/runs/*/*/*/*/seed*/eval/*-eval.csv; do echo "$f: $(tail -n +2 "$f" | cut -d, -f2 | paste -sd' ')"; done

@@ -3,6 +3,8 @@ mean task reward per step and ADD-AUC (when evaluated) against wall time, from e
 Wall time counts from the start of the training command, setup included (artifacts, kernel compiles;
 the log's `total_s`). Also the time-to-solve table: per run, the last ADD-AUC evaluated by 2, 4 and 8
 minutes and the first minute at which ADD-AUC reached 0.8 (`eval.solve_marks`, `eval.solve_bar`).
+`eval.startup_s` adds a one-off cost that the runs shared but their logs do not hold (the first kernel
+build on a fresh GPU machine, which `scripts/device/solve.sh` times before it starts the runs).
 Writes `<dir>/figures/curves.png` and `<dir>/figures/time-to-solve.md`; prints the table, then the
 figure's path last."""
 
@@ -33,16 +35,19 @@ def load_runs(root: Path) -> dict[str, list[dict]]:
     return runs
 
 
-def minutes(row: dict) -> float:
-    """Wall minutes of a log row since the training command started (older logs: since training started)."""
-    return float(row.get("total_s") or row["wall_s"]) / 60
+def minutes(row: dict, startup_s: float = 0.0) -> float:
+    """Wall minutes of a log row since the training command started (older logs: since training started),
+    plus `startup_s` seconds of shared one-off cost."""
+    return (float(row.get("total_s") or row["wall_s"]) + startup_s) / 60
 
 
-def time_to_solve(rows: list[dict], marks: tuple[float, ...], bar: float) -> tuple[list[str], float | None]:
+def time_to_solve(
+    rows: list[dict], marks: tuple[float, ...], bar: float, startup_s: float = 0.0
+) -> tuple[list[str], float | None]:
     """-> per mark (min) the last ADD-AUC evaluated by then, or why there is none; and the first minute
     with ADD-AUC >= bar (None if never)."""
-    evals = [(minutes(r), float(r["add_auc"])) for r in rows if r.get("add_auc")]
-    end = minutes(rows[-1])
+    evals = [(minutes(r, startup_s), float(r["add_auc"])) for r in rows if r.get("add_auc")]
+    end = minutes(rows[-1], startup_s)
     cells = []
     for m in marks:
         done = [v for t, v in evals if t <= m]
@@ -53,17 +58,17 @@ def time_to_solve(rows: list[dict], marks: tuple[float, ...], bar: float) -> tup
     return cells, next((t for t, v in evals if v >= bar), None)
 
 
-def solve_table(runs: dict[str, list[dict]], marks: tuple[float, ...], bar: float) -> str:
+def solve_table(runs: dict[str, list[dict]], marks: tuple[float, ...], bar: float, startup_s: float = 0.0) -> str:
     head = "| run | " + " | ".join(f"ADD-AUC at {m:g} min" for m in marks) + f" | minutes to {bar:g} |"
     lines = [head, "|" + "---|" * (len(marks) + 2)]
     for label, rows in runs.items():
-        cells, solved = time_to_solve(rows, marks, bar)
+        cells, solved = time_to_solve(rows, marks, bar, startup_s)
         reached = "not reached" if solved is None else f"{solved:.1f}"
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {reached} |")
     return "\n".join(lines) + "\n"
 
 
-def draw(runs: dict[str, list[dict]], out: Path) -> Path:
+def draw(runs: dict[str, list[dict]], out: Path, startup_s: float = 0.0) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -71,9 +76,9 @@ def draw(runs: dict[str, list[dict]], out: Path) -> Path:
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6))
     for label, rows in runs.items():
-        t = [minutes(r) for r in rows]
+        t = [minutes(r, startup_s) for r in rows]
         a.plot(t, [float(r["task"]) for r in rows], label=label, lw=1.2)
-        ev = [(minutes(r), float(r["add_auc"])) for r in rows if r["add_auc"]]
+        ev = [(minutes(r, startup_s), float(r["add_auc"])) for r in rows if r["add_auc"]]
         if ev:
             b.plot(*zip(*ev, strict=True), marker="o", ms=3, label=label, lw=1.2)
     a.set(xlabel="wall time (min)", ylabel="task reward per step", ylim=(0, 1))
@@ -94,10 +99,13 @@ def main(cfg: DictConfig) -> Path:
     if not runs:
         raise StageError(f"{root}: no run with a log.csv below it")
     marks = tuple(float(m) for m in cfg.eval.solve_marks)
-    table = solve_table(runs, marks, float(cfg.eval.solve_bar))
+    startup = float(cfg.eval.get("startup_s") or 0.0)
+    table = solve_table(runs, marks, float(cfg.eval.solve_bar), startup)
+    if startup:
+        table += f"\nWall time includes {startup:.0f} s of one-off startup (first kernel build) shared by the runs.\n"
     print(table, end="", flush=True)
     write_text_atomic(root / "figures" / "time-to-solve.md", table)
-    return draw(runs, root / "figures" / "curves.png")
+    return draw(runs, root / "figures" / "curves.png", startup)
 
 
 if __name__ == "__main__":
