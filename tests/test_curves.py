@@ -18,7 +18,7 @@ def rows(points: list[tuple[float, str]]) -> list[dict]:
 def test_time_to_solve_reads_the_last_evaluation_by_each_mark():
     log = rows([(0.5, ""), (1.0, "0.40"), (1.5, ""), (3.0, "0.70"), (3.5, "0.85"), (5.0, "0.90")])
     cells, solved = time_to_solve(log, (0.5, 2, 4, 8), 0.8)
-    assert cells == ["no evaluation yet", "0.400", "0.850", "run ended at 5.0 min"]
+    assert cells == ["no evaluation yet", "0.400", "0.850", "0.900 (ended at 5.0 min)"]
     assert solved == 3.5
     assert time_to_solve(log[:4], (2,), 0.8)[1] is None
     # a shared one-off startup of 1.5 min shifts every reading: by 4 min only the 0.40 evaluation is done
@@ -39,5 +39,5 @@ def test_curves_entry_writes_the_table_and_the_figure(tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip().splitlines()[-1].endswith("figures/curves.png")
     table = (tmp_path / "figures" / "time-to-solve.md").read_text()
-    assert "| 0.400 | run ended at 2.5 min | run ended at 2.5 min | 2.5 |" in table
+    assert "| 0.400 | 0.820 (ended at 2.5 min) | 0.820 (ended at 2.5 min) | 2.5 |" in table
     assert (tmp_path / "figures" / "curves.png").stat().st_size > 0

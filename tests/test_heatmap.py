@@ -59,3 +59,14 @@ def test_heatmap_from_fabricated_sweep(tmp_path):
     assert got[("objdex", "inspire", "lidbox-0-300")]["seeds"] == "0"
     md = (tmp_path / "figures" / "results.md").read_text()
     assert "not run" in md and "| ours | schunk |" in md
+
+
+def test_heatmap_grid_lists_cells_no_run_filled(tmp_path):
+    write_eval(tmp_path / "a" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.6)
+    r = run_module("src.eval.heatmap", str(tmp_path), "eval.grid={methods:[ours,objdex],hands:[allegro,schunk]}")
+    assert r.returncode == 0, r.stderr
+    md = (tmp_path / "figures" / "results.md").read_text()
+    assert "| ours | allegro | 0.600 +- 0.000 (n=1) |" in md
+    assert "| objdex | schunk | not run |" in md and "| ours | schunk | not run |" in md
+    bad = run_module("src.eval.heatmap", str(tmp_path), "eval.grid={hand:[allegro]}")
+    assert bad.returncode != 0 and "eval.grid" in bad.stderr

@@ -104,3 +104,17 @@ def test_other_config_in_the_same_run_dir_is_refused(outputs, tmp_path):
         is None
     )
     assert "rl.num_envs" in config_difference({"rl": {"num_envs": 4}}, {"rl": {"num_envs": 8}})
+
+
+@pytest.mark.slow
+def test_squeeze_probe_lifts_the_box_only_when_the_wrists_squeeze(outputs):
+    # The synthetic lidbox clip lifts the box 11 cm. Following the retargeted joints leaves it on the
+    # support; pushing both wrists 8 cm toward it (controllers off) carries it most of the way.
+    r = run_module("src.eval.squeeze", f"paths.outputs={outputs}", "sim=cpu", "eval.squeeze=[0.0,0.08]")
+    assert r.returncode == 0, r.stderr[-3000:]
+    lines = [line for line in r.stdout.splitlines() if line.startswith("squeeze=")]
+    assert len(lines) == 2
+    auc = [float(line.split("add_auc=")[1].split()[0]) for line in lines]
+    lift = [float(line.split("lift=")[1].split()[0]) for line in lines]
+    assert lift[0] < 0.01 and auc[0] < 0.5
+    assert lift[1] > 0.08 and auc[1] > 0.8

@@ -6,6 +6,9 @@ tau_max: 0.10            # m, upper end of the ADD thresholds
 thresholds: 101          # points of the stored success curve
 target: null             # run directory or checkpoint to evaluate (the positional argument); null: run.dir
 sweep_dir: null          # heatmap: folder searched for eval artifacts (the positional argument); null: paths.outputs
+grid: null               # heatmap: cells expected even if no run filled them ("not run"), e.g.
+                         # {methods: [ours, objdex], hands: [allegro, schunk], clips: [lidbox-0-100]}
 solve_marks: [2, 4, 8]   # curves: minutes at which the time-to-solve table reads ADD-AUC
 solve_bar: 0.8           # curves: ADD-AUC counted as solved
 startup_s: 0.0           # curves: s added to every run's wall time (a one-off kernel build the runs shared)
+squeeze: [0.0, 0.02, 0.04, 0.08]   # squeeze probe: m each wrist is pushed toward the object (one world each)

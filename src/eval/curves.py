@@ -51,10 +51,10 @@ def time_to_solve(
     cells = []
     for m in marks:
         done = [v for t, v in evals if t <= m]
-        if m > end + 1e-9:
-            cells.append(f"run ended at {end:.1f} min")
-        else:
-            cells.append(f"{done[-1]:.3f}" if done else "no evaluation yet")
+        if not done:
+            cells.append("no evaluation yet")
+        else:  # a run that ended before the mark keeps its last value, and says when it ended
+            cells.append(f"{done[-1]:.3f}" + (f" (ended at {end:.1f} min)" if m > end + 1e-9 else ""))
     return cells, next((t for t, v in evals if v >= bar), None)
 
 

@@ -15,7 +15,7 @@ from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from src import artifacts
 from src.artifacts import ArtifactError, write_text_atomic
@@ -23,6 +23,7 @@ from src.entry import StageError, stage_main
 
 log = logging.getLogger("heatmap")
 PREFERENCE = ("best", "kinematic", "last")  # which eval of a run counts, in order
+GRID = ("methods", "hands", "clips")  # the keys of eval.grid
 
 
 def collect(root: Path) -> list[dict]:
@@ -52,15 +53,21 @@ def collect(root: Path) -> list[dict]:
     return list(per_run.values())
 
 
-def summarise(records: list[dict]) -> tuple[list[str], list[str], list[str], dict]:
-    """Sorted methods, hands, clips and {(method, hand, clip): (mean, std, n_seeds)}."""
+def summarise(
+    records: list[dict], expected: dict[str, list[str]] | None = None
+) -> tuple[list[str], list[str], list[str], dict]:
+    """Sorted methods, hands, clips and {(method, hand, clip): (mean, std, n_seeds)}.
+
+    `expected` {"methods"|"hands"|"clips": names} adds rows and columns that no run filled (shown as not run).
+    """
     groups: dict[tuple, list[float]] = defaultdict(list)
     for r in records:
         groups[(r["method"], r["hand"], r["clip"])].append(r["add_auc"])
+    expected = expected or {}
+    found = [{k[i] for k in groups} | set(expected.get(name) or ()) for i, name in enumerate(GRID)]
     order = ["ours", "task_aux", "objdex", "maniptrans", "kinematic"]
-    methods = sorted({k[0] for k in groups}, key=lambda m: (order.index(m) if m in order else 99, m))
-    hands = sorted({k[1] for k in groups})
-    clips = sorted({k[2] for k in groups})
+    methods = sorted(found[0], key=lambda m: (order.index(m) if m in order else 99, m))
+    hands, clips = sorted(found[1]), sorted(found[2])
     cells = {k: (float(np.mean(v)), float(np.std(v)), len(v)) for k, v in groups.items()}
     return methods, hands, clips, cells
 
@@ -135,12 +142,12 @@ def draw(out: Path, methods, hands, clips, cells) -> Path:
     return heat
 
 
-def heatmap(root: Path, out: Path) -> Path:
+def heatmap(root: Path, out: Path, expected: dict[str, list[str]] | None = None) -> Path:
     records = collect(root)
     if not records:
         raise StageError(f"{root}: no eval artifacts found (*-eval.npz); run python -m src.eval.evaluate first")
     out.mkdir(parents=True, exist_ok=True)
-    methods, hands, clips, cells = summarise(records)
+    methods, hands, clips, cells = summarise(records, expected)
     md, cs = write_tables(out, methods, hands, clips, cells)
     log.info(
         "%d runs, %d methods x %d hands x %d clips; tables %s %s",
@@ -158,7 +165,10 @@ def heatmap(root: Path, out: Path) -> Path:
 def main(cfg: DictConfig) -> Path:
     root = Path(cfg.eval.sweep_dir) if cfg.eval.sweep_dir else Path(cfg.paths.outputs)
     out = root / "figures" if cfg.eval.sweep_dir else Path(cfg.paths.outputs) / "figures"
-    return heatmap(root, out)
+    grid = OmegaConf.to_container(cfg.eval.grid, resolve=True) if cfg.eval.get("grid") else None
+    if grid and set(grid) - set(GRID):
+        raise StageError(f"eval.grid: unknown keys {sorted(set(grid) - set(GRID))}; expected some of {list(GRID)}")
+    return heatmap(root, out, grid)
 
 
 if __name__ == "__main__":
