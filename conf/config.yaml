@@ -72,7 +72,10 @@ env:                  # the environment shared by every method (methods override
     force_threshold: 500.0         # N, contact force above this is penalised
   terminations:
     drop_below: 0.30    # m below the support's top: the object fell
-    early_task: 0.0     # >0 ends an episode whose running mean task reward falls below it
+    early_task: 0.0     # >0 ends an episode whose running mean task reward falls below it (reference -ert: 0.5)
+    max_keypoint_error: 0.0   # m, >0 ends an episode whose mean keypoint error to the reference exceeds it
+    max_object_error: 0.0     # m, the same for the object position error
+    max_object_rotation: 0.0  # rad, the same for the object rotation error
   observations: {qvel: 0.1, ang_vel: 0.25, lin_vel: 2.0, force: 0.01, clip: 5.0}
   probe_points: 300     # object surface points per part used for fingertip distances
   stagger: true         # training starts every world at a random frame once, so episodes end out of step

@@ -41,3 +41,20 @@ def test_curves_entry_writes_the_table_and_the_figure(tmp_path):
     table = (tmp_path / "figures" / "time-to-solve.md").read_text()
     assert "| 0.400 | 0.820 (ended at 2.5 min) | 0.820 (ended at 2.5 min) | 2.5 |" in table
     assert (tmp_path / "figures" / "curves.png").stat().st_size > 0
+
+
+def test_runs_that_differ_only_in_their_tag_keep_apart(tmp_path):
+    from omegaconf import OmegaConf
+
+    from src.eval.curves import load_runs
+
+    for tag in ("", "-early_task_0.5"):
+        run = tmp_path / f"seed0{tag}"
+        run.mkdir()
+        cfg = {"method": {"name": "ours"}, "hand": {"name": "allegro"}, "clip": {"name": "c"}, "seed": 0}
+        OmegaConf.save(OmegaConf.create({**cfg, "run": {"tag": tag}}), run / "config.yaml")
+        with (run / "log.csv").open("w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            w.writeheader()
+            w.writerow({k: r.get(k, "") for r in rows([(1.0, "0.5")]) for k in COLUMNS})
+    assert sorted(load_runs(tmp_path)) == ["ours allegro c seed0", "ours allegro c seed0-early_task_0.5"]

@@ -78,6 +78,21 @@ def test_zero_gains_object_falls(world):
     assert ((env.read().obj[:, 2] - z0).abs() < 0.01).all()  # held in the air
 
 
+def test_error_terminations_end_a_straying_episode(world):
+    # the demo holds the object 10 cm up; with the controller off it falls back onto the support
+    env = make_env(world, lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)
+    env.set_gains(gains(env.num_envs, 0.0))
+    zeros = torch.zeros(env.num_envs, env.act_dim)
+    failed = [env.step(zeros)[3]["failed"].any().item() for _ in range(30)]
+    assert not any(failed)  # no error limit: falling onto the support ends nothing
+    env.terminations = TerminationConfig(max_errors=(0.0, 0.05, 0.0))
+    env.reset(torch.ones(env.num_envs, dtype=torch.bool))
+    infos = [env.step(zeros, auto_reset=False)[3] for _ in range(30)]
+    first = next(i for i, info in enumerate(infos) if info["failed"].all())  # every world ends early
+    assert first < 29 and (infos[first]["err_pos"] > 0.05).all()
+    assert not infos[first - 1]["failed"].any() and (infos[first - 1]["err_pos"] <= 0.05).all()
+
+
 def test_reset_subset_leaves_others_untouched(world):
     env = make_env(world)
     g = torch.Generator().manual_seed(0)

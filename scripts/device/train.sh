@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
-# Concurrent training runs on one GPU for <minutes> each: train.sh <minutes> <method>:<clip>[:<hand>] ...
+# Concurrent training runs on one GPU for <minutes> each: train.sh <minutes> <method>:<clip>[:<hand>[:<overrides>]] ...
+# <overrides>: Hydra overrides for that run only, space-separated in one quoted spec, e.g.
+# "ours:lidbox-0-100:allegro:env.terminations.early_task=0.5"; the run gets a run.tag made from them
+# (here -early_task_0.5), so variants of one method run side by side.
 # Each run logs to its run directory; the CSV logs, one combined stdout log and eval summaries go to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -8,12 +11,17 @@ out=${OUT:-outputs/device}; mkdir -p "$out"
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
 pids=()
 for spec in "$@"; do
-  IFS=: read -r method clip hand <<< "$spec"
+  IFS=: read -r method clip hand extra <<< "$spec"
   hand=${hand:-allegro}
   tag="$method-$clip-$hand"
+  runtag=""
+  if [ -n "${extra:-}" ]; then  # the tag keeps each override's last key and its value: -early_task_0.5
+    runtag="-$(echo "$extra" | sed -E 's/(^| )[^ =]*\.([^. =]+=)/\1\2/g' | tr -c 'A-Za-z0-9.\n' '_')"
+    tag="$tag$runtag"
+  fi
   # one combined log with a [tag] on each line: the device brings back at most 8 files
   ( PYTHONUNBUFFERED=1 python -m src.rl.train hand=$hand clip=$clip method=$method sim=warp \
-      paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} 2>&1 | sed -u "s/^/[$tag] /" >> "$out/train.log" ) &
+      paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} ${extra:-} "run.tag=$runtag" 2>&1 | sed -u "s/^/[$tag] /" >> "$out/train.log" ) &
   pids+=($!)
 done
 # pack the CSV logs into $OUT every 20 s (one file, however many runs), so a call cut short still

@@ -27,7 +27,7 @@ def load_runs(root: Path) -> dict[str, list[dict]]:
         label = str(log.parent.relative_to(root))
         if cfg_path.is_file():
             c = OmegaConf.load(cfg_path)
-            label = f"{c.method.name} {c.hand.name} {c.clip.name} seed{c.seed}"
+            label = f"{c.method.name} {c.hand.name} {c.clip.name} seed{c.seed}{c.get('run', {}).get('tag', '')}"
         with log.open(newline="") as f:
             rows = list(csv.DictReader(f))
         if rows:

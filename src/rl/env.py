@@ -44,6 +44,9 @@ class TerminationConfig:
     drop_below: float = 0.65  # m: object base under this height ends the episode
     early_task: float = 0.0  # >0: end when the running mean task reward falls below it (checked every 5 steps)
     early_grace: int = 5  # steps before the early-termination check starts
+    # >0 ends an episode whose error exceeds it (0: off): mean keypoint error (m), object position (m) and
+    # rotation (rad). ManipTrans's curriculum sets its own schedule of these (BimanualEnv.maniptrans_eps).
+    max_errors: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -224,8 +227,9 @@ class BimanualEnv:
         if c.early_task > 0:
             check = (self.t >= c.early_grace) & (self.t % 5 == 0)
             fail |= check & (self.ep_sums[:, 0] < c.early_task * self.t)
-        if self.maniptrans_eps is not None:
-            e_finger, e_pos, e_rot = self.maniptrans_eps
+        eps = self.maniptrans_eps or c.max_errors
+        if any(e > 0 for e in eps):
+            e_finger, e_pos, e_rot = (e if e > 0 else float("inf") for e in eps)
             kp_err = (s.keypoints - self.task.kp_ref[self.t.clamp(max=self.T - 1)]).norm(dim=-1).mean((1, 2))
             fail |= (kp_err > e_finger) | (terms["err_pos"] > e_pos) | (terms["err_rot"] > e_rot)
         return fail
@@ -347,8 +351,11 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
         force_threshold=r["force_threshold"],
     )
     support_top = float(cfg.sim.scene.support.top)
+    t = e["terminations"]
     terms = TerminationConfig(
-        drop_below=support_top - e["terminations"]["drop_below"], early_task=e["terminations"]["early_task"]
+        drop_below=support_top - t["drop_below"],
+        early_task=t["early_task"],
+        max_errors=(t["max_keypoint_error"], t["max_object_error"], t["max_object_rotation"]),
     )
     return BimanualEnv(
         backend,
