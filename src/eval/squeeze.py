@@ -32,22 +32,12 @@ def squeeze_actions(env, distance: torch.Tensor) -> torch.Tensor:
     return action.flatten(1)
 
 
-@torch.no_grad()
 def probe(env, distances: list[float]) -> dict[str, torch.Tensor]:
-    """One episode per distance -> ADD-AUC (E,), final object height change (E,) and the demo's (scalar)."""
-    from src.eval.rollout import evaluation_mode, score
+    """One evaluation episode per distance -> ADD-AUC (E,), final object height change (E,) and the demo's."""
+    from src.eval.rollout import rollout, score
 
-    evaluation_mode(env)
-    E, T = env.num_envs, env.T
     d = torch.tensor(distances, dtype=torch.float32, device=env.device)
-    env.reset(torch.ones(E, dtype=torch.bool, device=env.device))
-    achieved = torch.zeros(E, T, 8, device=env.device)
-    alive = torch.ones(E, T, dtype=torch.bool, device=env.device)
-    achieved[:, 0] = env.read().obj
-    for t in range(1, T):
-        _, _, _, info = env.step(squeeze_actions(env, d), auto_reset=False)
-        achieved[:, t] = info["obj"]
-        alive[:, t] = alive[:, t - 1] & ~info["failed"]
+    achieved, alive = rollout(env, lambda _obs: squeeze_actions(env, d))  # the evaluation's own episode loop
     s = score(achieved, alive, env.task.obj, env.task.part_points)
     return {
         "add_auc": s["add_auc"],
