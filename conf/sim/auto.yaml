@@ -26,3 +26,5 @@ warp:                     # MuJoCo Warp buffers per world: too small drops conta
   nconmax: 64             # contacts per world (a pool: one world may use more)
   njmax: null             # constraint rows per world (hard limit); null: 4 nconmax + 2 nv (pyramidal cones
                           # make 4 rows per contact; joint limits and couplings add the rest)
+  compile_workers: auto   # processes compiling the kernels before the first step (auto: one per core up to
+                          # 16 on a GPU, 0 on the CPU); they only fill Warp's kernel cache

@@ -332,7 +332,8 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
         w = cfg.sim.get("warp") or {}
         nconmax = int(w.get("nconmax") or 64)
         njmax = int(w.get("njmax") or 4 * nconmax + 2 * model.nv + 6 * model.neq)
-        options = {"device": str(dev), "nconmax": nconmax, "njmax": njmax}
+        workers = w.get("compile_workers", "auto")
+        options = {"device": str(dev), "nconmax": nconmax, "njmax": njmax, "compile_workers": workers}
     backend = make_backend(model, num_envs, backend_name, substeps=cfg.sim.substeps, **options)
     dt = cfg.sim.timestep * cfg.sim.substeps
     task = TaskData.from_artifacts(demo, retarget, contacts, hand, dt, backend.device, e["probe_points"])

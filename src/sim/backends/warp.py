@@ -19,6 +19,7 @@ wp.config.quiet = True  # no per-module load messages on stdout (set before warp
 import mujoco_warp as mjw  # noqa: E402
 
 from src.sim.backends.base import SimBackend  # noqa: E402
+from src.sim.backends.warp_compile import precompile, resolve_workers  # noqa: E402
 
 # overflows after which a world's physics is wrong (contacts or constraint rows were dropped)
 BUFFER_OVERFLOWS = int(
@@ -41,20 +42,16 @@ class WarpBackend(SimBackend):
         nconmax: int = 64,
         njmax: int = 256,
         graph: bool | None = None,
+        compile_workers: int | str = "auto",
     ):
-        wp.init()
-        self.model, self.num_worlds, self.substeps = model, num_worlds, substeps
-        wdev = wp.get_device(device or ("cuda:0" if torch.cuda.is_available() else "cpu"))
-        self.device = torch.device("cuda", wdev.ordinal) if wdev.is_cuda else torch.device("cpu")
-        self._wdev = wdev
-        with wp.ScopedDevice(wdev):
-            batched = ("geom_friction", "eq_solref", "eq_solimp") if model.neq else ("geom_friction",)
-            self.m = mjw.put_model(model, batch_sizes=dict.fromkeys(batched, num_worlds))
-            # a world that needs more line-search iterations still steps; don't print it every step
-            self.m.opt.warn_overflow = int(self.m.opt.warn_overflow) & ~int(mjw.OverflowType.LS_ITERATIONS)
-            g = np.tile(np.asarray(model.opt.gravity, np.float32), (num_worlds, 1))  # (B, 3)
-            self.m.opt.gravity = wp.array(g, dtype=wp.vec3)
-            self.d = mjw.make_data(model, nworld=num_worlds, nconmax=nconmax, njmax=njmax)
+        fns = self.setup(model, num_worlds, substeps, device, nconmax, njmax)
+        workers = resolve_workers(compile_workers, self._wdev)
+        self.compile_stats: dict[str, float] = {}
+        if workers:  # fill the kernel cache in parallel processes before the first launch
+            # the kernels do not depend on the number of worlds: the workers' copies need only one
+            sizes = {"num_worlds": 1, "substeps": substeps, "nconmax": nconmax, "njmax": njmax}
+            self.compile_stats = precompile(model, sizes, fns, self._wdev, workers)
+        with wp.ScopedDevice(self._wdev):
             mjw.forward(self.m, self.d)
         t = wp.to_torch
         self.qpos, self.qvel, self.ctrl = t(self.d.qpos), t(self.d.qvel), t(self.d.ctrl)
@@ -69,11 +66,39 @@ class WarpBackend(SimBackend):
         self._gravity = t(self.m.opt.gravity).view(num_worlds, 3)
         self._friction = t(self.m.geom_friction).view(num_worlds, model.ngeom, 3)
         self._friction0 = self._friction[0, :, 0].clone()  # (ngeom,)
-        self._reset_mask = wp.zeros(num_worlds, dtype=bool, device=wdev)
-        self._use_graph = wdev.is_cuda if graph is None else graph
+        self._use_graph = self._wdev.is_cuda if graph is None else graph
         self._step_graph = self._capture(self._step_body)
         self._sense_graph = self._capture(self._sense_body)
         self._reset_graph = self._capture(self._reset_body)
+
+    def setup(
+        self, model: mujoco.MjModel, num_worlds: int, substeps: int, device: str | None, nconmax: int, njmax: int
+    ) -> list:
+        """Model and data on the device, nothing launched; returns the entry points the backend calls."""
+        wp.init()
+        self.model, self.num_worlds, self.substeps = model, num_worlds, substeps
+        wdev = wp.get_device(device or ("cuda:0" if torch.cuda.is_available() else "cpu"))
+        self.device = torch.device("cuda", wdev.ordinal) if wdev.is_cuda else torch.device("cpu")
+        self._wdev = wdev
+        with wp.ScopedDevice(wdev):
+            batched = ("geom_friction", "eq_solref", "eq_solimp") if model.neq else ("geom_friction",)
+            self.m = mjw.put_model(model, batch_sizes=dict.fromkeys(batched, num_worlds))
+            # a world that needs more line-search iterations still steps; don't print it every step
+            self.m.opt.warn_overflow = int(self.m.opt.warn_overflow) & ~int(mjw.OverflowType.LS_ITERATIONS)
+            g = np.tile(np.asarray(model.opt.gravity, np.float32), (num_worlds, 1))  # (B, 3)
+            self.m.opt.gravity = wp.array(g, dtype=wp.vec3)
+            self.d = mjw.make_data(model, nworld=num_worlds, nconmax=nconmax, njmax=njmax)
+            self._reset_mask = wp.zeros(num_worlds, dtype=bool)
+
+        def scoped(fn):
+            def run() -> None:
+                with wp.ScopedDevice(wdev):
+                    fn()
+
+            return run
+
+        bodies = (lambda: mjw.forward(self.m, self.d), self._step_body, self._sense_body, self._reset_body)
+        return [scoped(fn) for fn in bodies]
 
     def _step_body(self) -> None:
         for _ in range(self.substeps):

@@ -1,0 +1,74 @@
+"""Parallel kernel compilation for MuJoCo Warp: the dry pass, the workers filling the cache, same physics."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+wp = pytest.importorskip("warp")
+pytest.importorskip("mujoco_warp")
+
+from src.sim.backends.warp_compile import resolve_workers  # noqa: E402
+
+XML = (
+    '<mujoco><worldbody><geom type="plane" size="1 1 .1"/>'
+    '<body pos="0 0 .2"><freejoint/><geom type="box" size=".05 .05 .05"/></body>'
+    '<body pos=".3 0 .2"><freejoint/><geom type="sphere" size=".04"/></body></worldbody></mujoco>'
+)
+
+# Run in a child process so that Warp starts with an empty kernel cache (it fixes the cache at init).
+CHILD = """
+import json, os, sys, mujoco, warp as wp
+from src.sim.backends.warp import WarpBackend
+from src.sim.backends.warp_compile import discover, fill_cache
+
+def cached():
+    return len([n for n in os.listdir(wp.config.kernel_cache_dir) if n.startswith("wp_")])
+
+model = mujoco.MjModel.from_xml_string(sys.argv[1])
+sizes = {"num_worlds": 1, "substeps": 2, "nconmax": 16, "njmax": 64}
+b = WarpBackend.__new__(WarpBackend)
+fns = b.setup(model, 3, substeps=2, device="cpu", nconmax=16, njmax=64)
+out = {"modules": len(discover(fns)), "after_dry": cached()}
+out["failed"] = fill_cache(model, sizes, b._wdev, 2)
+out["after_workers"] = cached()
+runs = [WarpBackend(model, 3, substeps=2, device="cpu", nconmax=16, njmax=64, compile_workers=w) for w in (2, 0)]
+out["after_backends"] = cached()
+out["stats"] = [r.compile_stats for r in runs]
+for r in runs:
+    for _ in range(20):
+        r.step()
+out["qpos"] = [r.qpos.numpy().tolist() for r in runs]
+print(json.dumps(out))
+"""
+
+
+def test_workers_compile_every_module_the_backend_launches(tmp_path):
+    env = dict(os.environ, WARP_CACHE_PATH=str(tmp_path / "kernels"))
+    cmd = [sys.executable, "-c", CHILD, XML]
+    res = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = json.loads(res.stdout.strip().splitlines()[-1])
+    assert out["modules"] > 20  # forward, step, sensors and reset span dozens of modules
+    assert out["after_dry"] == 0  # the dry pass compiled nothing
+    assert out["failed"] == 0
+    assert out["after_workers"] >= out["modules"]  # one binary per module, same hashes as the parent's
+    assert out["after_backends"] == out["after_workers"]  # the backends found every module compiled
+    assert out["stats"][0]["modules"] == out["modules"] and out["stats"][1] == {}
+    parallel, serial = (np.array(q) for q in out["qpos"])
+    np.testing.assert_array_equal(parallel, serial)
+    assert parallel[0, 2] < 0.2  # the box fell
+
+
+def test_compile_workers_option():
+    cpu, gpu = wp.get_device("cpu"), type("Dev", (), {"is_cuda": True})()
+    assert resolve_workers("auto", cpu) == 0 and 1 <= resolve_workers("auto", gpu) <= 16
+    assert resolve_workers(3, cpu) == 3
+    for bad in (-1, "many", 2.5, True):
+        with pytest.raises(ValueError, match="sim.warp.compile_workers"):
+            resolve_workers(bad, cpu)
