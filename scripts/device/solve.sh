@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Time to solve (one GPU): solve.sh "<clip> [<clip> ...]" [minutes=8] [methods=ours task_aux objdex] [hand=allegro]
+# A method may carry overrides for its runs, joined by @: "ours ours@env.terminations.early_task=0.5".
 # First builds the MuJoCo Warp kernels once (timed: a fresh machine pays this before any run), then
 # trains every (method, clip) side by side for <minutes> of training each (setup not counted) with
 # frequent evaluation, and writes the time-to-solve table (ADD-AUC at 2, 4, 8 minutes of wall time, the
@@ -13,7 +14,11 @@ python -m src.sim.bench hand=$hand clip=${clips%% *} sim=warp num_envs=64 steps=
   paths.cache=outputs/devcache > /tmp/compile.log 2>&1 || { tail -20 /tmp/compile.log; exit 1; }
 compile_s=$SECONDS
 echo "kernel build and scene ($hand, ${clips%% *}, first build on this machine): ${compile_s} s" | tee "$out/solve.txt"
-specs=(); for c in $clips; do for m in $methods; do specs+=("$m:$c:$hand"); done; done
+specs=()
+for c in $clips; do for m in $methods; do
+  overrides=""; [[ $m == *@* ]] && overrides=${m#*@}
+  specs+=("${m%%@*}:$c:$hand:${overrides//@/ }")
+done; done
 EXTRA="${EXTRA:-rl.eval_every=10}" bash scripts/device/train.sh "$minutes" "${specs[@]}"
 # the table (the curves figure is redrawn here from the logs in logs.tar.gz)
 python -m src.eval.curves outputs/runs eval.startup_s=$compile_s | tee -a "$out/solve.txt"

@@ -73,11 +73,14 @@ def resolve_workers(workers: int | str, device: wp.context.Device) -> int:
     raise ValueError(f"sim.warp.compile_workers is {workers!r}; expected auto or a whole number >= 0")
 
 
-def fill_cache(model: mujoco.MjModel, sizes: dict[str, int], device: wp.context.Device, workers: int) -> int:
+def fill_cache(
+    model: mujoco.MjModel, sizes: dict[str, int], device: wp.context.Device, workers: int, timeout_s: float = 300.0
+) -> int:
     """Start `workers` processes that compile their share of the scene's modules into the kernel cache.
 
     `sizes` are the build arguments (num_worlds, substeps, nconmax, njmax) of the workers' copy of the
-    scene. Returns how many workers failed (their modules are then compiled by whoever loads them).
+    scene. Returns how many workers failed or ran past `timeout_s` (their modules are then compiled by
+    whoever loads them).
     """
     with tempfile.TemporaryDirectory(prefix="warp_compile_") as tmp:
         mjb = os.path.join(tmp, "scene.mjb")
@@ -86,7 +89,16 @@ def fill_cache(model: mujoco.MjModel, sizes: dict[str, int], device: wp.context.
         np.savez(job, mjb=mjb, device=str(device), cache=wp.config.kernel_cache_dir or "", **sizes)
         cmd = [sys.executable, "-m", "src.sim.backends.warp_compile", job]
         procs = [subprocess.Popen([*cmd, str(r), str(workers)]) for r in range(workers)]
-        return sum(p.wait() != 0 for p in procs)
+        deadline = time.monotonic() + timeout_s
+        failed = 0
+        for p in procs:
+            try:
+                failed += p.wait(timeout=max(0.0, deadline - time.monotonic())) != 0
+            except subprocess.TimeoutExpired:  # longer than compiling serially: stop waiting for it
+                p.kill()
+                p.wait()
+                failed += 1
+        return failed
 
 
 def precompile(
@@ -104,7 +116,14 @@ def precompile(
         log.warning("%d of %d kernel-compile workers failed; their modules compile here", failed, workers)
     t1 = time.perf_counter()
     wp.force_load(device=device, modules=modules, max_workers=0)
-    return {"modules": float(len(modules)), "workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
+    stats = {"modules": float(len(modules)), "workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
+    log.info(
+        "kernels: %d modules, %d workers %.1f s, then loaded here in %.1f s",
+        len(modules),
+        workers,
+        *list(stats.values())[1:],
+    )
+    return stats
 
 
 def _worker(job_path: str, rank: int, nranks: int) -> None:
