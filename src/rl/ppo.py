@@ -177,7 +177,7 @@ class PPO:
         flat = batch.reshape(-1)
         n = flat.shape[0]
         mb = max(1, n // self.cfg.minibatches)
-        stats: dict[str, list[float]] = {}
+        stats: dict[str, list[torch.Tensor]] = {}
         for _ in range(self.cfg.epochs):
             perm = torch.randperm(n, device=flat.device)
             for i in range(0, n - mb + 1, mb):
@@ -185,10 +185,10 @@ class PPO:
                 for k, v in out.items():
                     stats.setdefault(k, []).append(v)
             recent = stats["kl"][-self.cfg.minibatches :]
-            self._adapt_lr(sum(recent) / len(recent))
+            self._adapt_lr(torch.stack(recent).mean().item())  # the one host sync per epoch
         # after the update: the loss must see the normaliser the rollout's log-probs were computed with
         self.obs_norm.update(batch["observation"])
-        result = {k: sum(v) / len(v) for k, v in stats.items()}
+        result = dict(zip(stats, torch.stack([torch.stack(v).mean() for v in stats.values()]).tolist(), strict=True))
         result["lr"] = self.lr
         return result
 
@@ -205,13 +205,14 @@ class PPO:
         total.backward()
         grad = torch.nn.utils.clip_grad_norm_(self.params, self.cfg.max_grad_norm)
         self.optim.step()
+        # detached device scalars: reading them here would stall the GPU once per value and minibatch
         return {
-            "loss_actor": out["loss_objective"].item(),
-            "loss_critic": out["loss_critic"].item(),
-            "kl": out["kl_approx"].item(),
-            "clip_fraction": out["clip_fraction"].item(),
-            "entropy": out["entropy"].item(),
-            "grad_norm": grad.item(),
+            "loss_actor": out["loss_objective"].detach(),
+            "loss_critic": out["loss_critic"].detach(),
+            "kl": out["kl_approx"].detach(),
+            "clip_fraction": out["clip_fraction"].detach(),
+            "entropy": out["entropy"].detach(),
+            "grad_norm": grad.detach(),
         }
 
     def _adapt_lr(self, kl: float) -> None:
