@@ -25,7 +25,7 @@ XML = (
 CHILD = """
 import json, os, sys, mujoco, warp as wp
 from src.sim.backends.warp import WarpBackend
-from src.sim.backends.warp_compile import discover, fill_cache
+from src.sim.backends.warp_compile import discover, fill_cache, missing
 
 def cached():
     return len([n for n in os.listdir(wp.config.kernel_cache_dir) if n.startswith("wp_")])
@@ -34,9 +34,12 @@ model = mujoco.MjModel.from_xml_string(sys.argv[1])
 sizes = {"num_worlds": 1, "substeps": 2, "nconmax": 16, "njmax": 64}
 b = WarpBackend.__new__(WarpBackend)
 fns = b.setup(model, 3, substeps=2, device="cpu", nconmax=16, njmax=64)
-out = {"modules": len(discover(fns)), "after_dry": cached()}
-out["failed"] = fill_cache(model, sizes, b._wdev, 2)
+variants = discover(fns, b._wdev)
+todo = missing(variants, b._wdev)
+out = {"variants": len(variants), "todo": len(todo), "after_dry": cached()}
+out["failed"] = fill_cache(model, sizes, b._wdev, todo, 2)
 out["after_workers"] = cached()
+out["todo_after_workers"] = len(missing(variants, b._wdev))
 runs = [WarpBackend(model, 3, substeps=2, device="cpu", nconmax=16, njmax=64, compile_workers=w) for w in (2, 0)]
 out["after_backends"] = cached()
 out["stats"] = [r.compile_stats for r in runs]
@@ -54,12 +57,15 @@ def test_workers_compile_every_module_the_backend_launches(tmp_path):
     res = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr[-3000:]
     out = json.loads(res.stdout.strip().splitlines()[-1])
-    assert out["modules"] > 20  # forward, step, sensors and reset span dozens of modules
-    assert out["after_dry"] == 0  # the dry pass compiled nothing
+    assert out["variants"] > 20  # forward, step, sensors and reset span dozens of modules
+    assert out["todo"] == out["variants"] and out["after_dry"] == 0  # the dry pass compiled nothing
     assert out["failed"] == 0
-    assert out["after_workers"] >= out["modules"]  # one binary per module, same hashes as the parent's
-    assert out["after_backends"] == out["after_workers"]  # the backends found every module compiled
-    assert out["stats"][0]["modules"] == out["modules"] and out["stats"][1] == {}
+    assert out["after_workers"] >= out["variants"]  # one binary per variant, same hashes as the parent's
+    assert out["todo_after_workers"] == 0
+    assert out["after_backends"] == out["after_workers"]  # the backends found every variant compiled
+    first, second = out["stats"]
+    assert first["variants"] == out["variants"] and first["compiled_by_workers"] == 0  # nothing was missing
+    assert second == {}
     parallel, serial = (np.array(q) for q in out["qpos"])
     np.testing.assert_array_equal(parallel, serial)
     assert parallel[0, 2] < 0.2  # the box fell

@@ -3,10 +3,11 @@
 Warp compiles a module the first time one of its kernels launches, one module after another: a two-hand
 scene takes minutes on a fresh machine (203 s on an H100). Here a dry pass runs the backend's entry points
 with every launch recorded instead of executed (loops on device conditions run their body once), which
-names every module the real run will need. `workers` processes then rebuild the same scene, each compiles
-its share of those modules into Warp's kernel cache, and the parent loads them from there. A module that
-a worker did not produce is simply compiled by the parent when it loads it, so the result never depends
-on the workers; only the time does.
+names every (module, block size) variant the real run will load. Variants neither loaded here nor in
+Warp's kernel cache are shared out to worker processes that rebuild the same scene and compile their
+share into the cache; the parent then loads everything from there. A variant that a worker did not
+produce is simply compiled by the parent when it loads it, so the result never depends on the workers;
+only the time does.
 
 Worker entry: `python -m src.sim.backends.warp_compile <job.npz> <rank> <nranks>` (started by `precompile`).
 """
@@ -21,6 +22,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -28,13 +30,25 @@ import warp as wp
 
 log = logging.getLogger("warp_compile")
 
+REPO = Path(__file__).resolve().parents[3]  # workers run `python -m src...` from here
+Variant = tuple[object, int]  # (warp Module, block_dim): Warp compiles one binary per pair
+
+
+def _block_dim(device: wp.context.Device, requested: int | None) -> int:
+    """The block size `wp.launch` resolves a request to (its documented defaults: 256 on CUDA, 1 on CPU)."""
+    if device.is_cpu:
+        return requested if requested and requested > 1 and wp.config.enable_cpu_blocks else 1
+    return requested if requested and requested > 0 else 256
+
 
 @contextlib.contextmanager
-def _recording(modules: dict[int, object]) -> Iterator[None]:
-    """Within: launches record their kernel's module and do nothing; device loops run their body once."""
+def _recording(variants: dict[tuple[int, int], Variant], device: wp.context.Device) -> Iterator[None]:
+    """Within: launches record their kernel's module variant and do nothing; device loops run once."""
 
     def launch(kernel, *args, **kwargs) -> None:
-        modules.setdefault(id(kernel.module), kernel.module)
+        requested = kwargs.get("block_dim", args[11] if len(args) > 11 else None)  # wp.launch's 13th parameter
+        bd = _block_dim(device, requested)
+        variants.setdefault((id(kernel.module), bd), (kernel.module, bd))
 
     def capture_while(condition, while_body, stream=None, **kwargs) -> None:
         while_body(**kwargs)
@@ -53,13 +67,28 @@ def _recording(modules: dict[int, object]) -> Iterator[None]:
             setattr(wp, name, fn)
 
 
-def discover(fns: list[Callable[[], None]]) -> list:
-    """The Warp modules that calling `fns` would load, in first-use order (nothing runs on the device)."""
-    modules: dict[int, object] = {}
-    with _recording(modules):
+def discover(fns: list[Callable[[], None]], device: wp.context.Device) -> list[Variant]:
+    """The module variants that calling `fns` on `device` would load, in first-use order.
+
+    No kernel runs; the entry points' own host-side buffer setup (fills, copies) still does, and the
+    real first call redoes it."""
+    variants: dict[tuple[int, int], Variant] = {}
+    with _recording(variants, device):
         for fn in fns:
             fn()
-    return list(modules.values())
+    return list(variants.values())
+
+
+def missing(variants: list[Variant], device: wp.context.Device) -> list[int]:
+    """Indices of the variants neither loaded in this process nor present in the kernel cache."""
+    cache = wp.config.kernel_cache_dir or ""
+
+    def have(module, bd: int) -> bool:
+        if (device.context, bd) in module.execs:
+            return True
+        return bool(cache) and os.path.isdir(os.path.join(cache, module.get_module_identifier(bd)))
+
+    return [i for i, (m, bd) in enumerate(variants) if not have(m, bd)]
 
 
 def resolve_workers(workers: int | str, device: wp.context.Device) -> int:
@@ -74,30 +103,38 @@ def resolve_workers(workers: int | str, device: wp.context.Device) -> int:
 
 
 def fill_cache(
-    model: mujoco.MjModel, sizes: dict[str, int], device: wp.context.Device, workers: int, timeout_s: float = 300.0
+    model: mujoco.MjModel,
+    sizes: dict[str, int],
+    device: wp.context.Device,
+    todo: list[int],
+    workers: int,
+    timeout_s: float = 300.0,
 ) -> int:
-    """Start `workers` processes that compile their share of the scene's modules into the kernel cache.
-
-    `sizes` are the build arguments (num_worlds, substeps, nconmax, njmax) of the workers' copy of the
-    scene. Returns how many workers failed or ran past `timeout_s` (their modules are then compiled by
-    whoever loads them).
-    """
+    """Start up to `workers` processes that compile the variants `todo` (indices into the discovery
+    order) into the kernel cache; `sizes` are the build arguments (num_worlds, substeps, nconmax, njmax)
+    of the workers' copy of the scene. Returns how many workers failed or ran past `timeout_s` (their
+    variants are then compiled by whoever loads them)."""
+    n = min(workers, len(todo))
     with tempfile.TemporaryDirectory(prefix="warp_compile_") as tmp:
         mjb = os.path.join(tmp, "scene.mjb")
         mujoco.mj_saveModel(model, mjb, None)
         job = os.path.join(tmp, "job.npz")
-        np.savez(job, mjb=mjb, device=str(device), cache=wp.config.kernel_cache_dir or "", **sizes)
+        cache = wp.config.kernel_cache_dir or ""
+        np.savez(job, mjb=mjb, device=str(device), cache=cache, todo=np.asarray(todo, np.int64), **sizes)
         cmd = [sys.executable, "-m", "src.sim.backends.warp_compile", job]
-        procs = [subprocess.Popen([*cmd, str(r), str(workers)]) for r in range(workers)]
-        deadline = time.monotonic() + timeout_s
-        failed = 0
-        for p in procs:
-            try:
-                failed += p.wait(timeout=max(0.0, deadline - time.monotonic())) != 0
-            except subprocess.TimeoutExpired:  # longer than compiling serially: stop waiting for it
-                p.kill()
-                p.wait()
-                failed += 1
+        procs = [subprocess.Popen([*cmd, str(r), str(n)], cwd=REPO) for r in range(n)]
+        deadline, failed = time.monotonic() + timeout_s, 0
+        try:
+            for p in procs:
+                try:
+                    failed += p.wait(timeout=max(0.0, deadline - time.monotonic())) != 0
+                except subprocess.TimeoutExpired:  # longer than compiling serially: stop waiting for it
+                    failed += 1
+        finally:  # never leave workers behind (timeouts, Ctrl-C): their job folder is about to go
+            for p in procs:
+                if p.poll() is None:
+                    p.kill()
+                    p.wait()
         return failed
 
 
@@ -108,26 +145,28 @@ def precompile(
     device: wp.context.Device,
     workers: int,
 ) -> dict[str, float]:
-    """Compile the modules `fns` need with `workers` processes, then load them here; counts and seconds."""
+    """Compile what `fns` need with up to `workers` processes, then load it here; counts and seconds."""
     t0 = time.perf_counter()
-    modules = discover(fns)
-    failed = fill_cache(model, sizes, device, workers) if workers > 1 and wp.config.cache_kernels else 0
-    if failed:
-        log.warning("%d of %d kernel-compile workers failed; their modules compile here", failed, workers)
+    variants = discover(fns, device)
+    todo = missing(variants, device) if wp.config.cache_kernels else []
+    if workers > 1 and todo:
+        failed = fill_cache(model, sizes, device, todo, workers)
+        if failed:
+            log.warning("%d kernel-compile workers failed; their modules compile here", failed)
     t1 = time.perf_counter()
-    wp.force_load(device=device, modules=modules, max_workers=0)
-    stats = {"modules": float(len(modules)), "workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
+    for module, bd in variants:
+        module.load(device, bd)
+    stats = {"variants": float(len(variants)), "compiled_by_workers": float(len(todo) if workers > 1 else 0)}
+    stats |= {"workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
     log.info(
-        "kernels: %d modules, %d workers %.1f s, then loaded here in %.1f s",
-        len(modules),
-        workers,
-        *list(stats.values())[1:],
+        "kernels: %d module variants, %d compiled by workers in %.1f s, then loaded here in %.1f s",
+        *stats.values(),
     )
     return stats
 
 
 def _worker(job_path: str, rank: int, nranks: int) -> None:
-    """Rebuild the scene from the job file and compile every nranks-th module, starting at rank."""
+    """Rebuild the scene from the job file and compile every nranks-th variant of its list, from rank."""
     from src.sim.backends.warp import WarpBackend
 
     job = np.load(job_path)
@@ -136,16 +175,12 @@ def _worker(job_path: str, rank: int, nranks: int) -> None:
         wp.config.kernel_cache_dir = os.path.dirname(cache) if os.path.basename(cache) == wp.config.version else cache
     model = mujoco.MjModel.from_binary_path(str(job["mjb"]))
     backend = WarpBackend.__new__(WarpBackend)
-    fns = backend.setup(
-        model,
-        int(job["num_worlds"]),
-        substeps=int(job["substeps"]),
-        device=str(job["device"]),
-        nconmax=int(job["nconmax"]),
-        njmax=int(job["njmax"]),
-    )
-    modules = discover(fns)
-    wp.force_load(device=backend._wdev, modules=modules[rank::nranks], max_workers=0)
+    sizes = {k: int(job[k]) for k in ("num_worlds", "substeps", "nconmax", "njmax")}
+    fns = backend.setup(model, device=str(job["device"]), **sizes)
+    variants = discover(fns, backend._wdev)
+    for i in job["todo"][rank::nranks]:
+        module, bd = variants[int(i)]
+        module.load(backend._wdev, bd)
 
 
 if __name__ == "__main__":
