@@ -25,7 +25,9 @@ def outputs(tmp_path_factory) -> Path:
 @pytest.mark.slow
 @pytest.mark.parametrize("method", METHODS)
 def test_smoke_training_leaves_artifacts(outputs, method):
-    r = run_module("src.rl.train", "rl=smoke", f"method={method}", f"paths.outputs={outputs}", "eval.episodes=2")
+    profile = f"rl.profile={method == 'ours'}"  # one method also times the parts of its collection
+    args = ("rl=smoke", f"method={method}", f"paths.outputs={outputs}", "eval.episodes=2", profile)
+    r = run_module("src.rl.train", *args)
     assert r.returncode == 0, r.stderr[-3000:]
     run = Path(last_line(r.stdout))
     assert run.is_dir() and (run / "config.yaml").is_file()
@@ -39,6 +41,14 @@ def test_smoke_training_leaves_artifacts(outputs, method):
     with (run / "log.csv").open() as f:
         rows = list(csv.DictReader(f))
     assert [int(r["iteration"]) for r in rows] == [1, 2, 3]
+    for r in rows:
+        collect, iteration = float(r["time_collect_s"]), float(r["time_iteration_s"])
+        assert 0 < collect + float(r["time_update_s"]) <= iteration
+        parts = [r[f"time_{k}_s"] for k in ("policy", "env", "reward_norm")]
+        if method == "ours":
+            assert all(float(p) > 0 for p in parts) and sum(map(float, parts)) <= collect
+        else:
+            assert parts == ["", "", ""]
     state = torch.load(run / "last.pt", weights_only=False)
     assert state["iteration"] == 3 and state["config"]["method"]["name"] == method
 

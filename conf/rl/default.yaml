@@ -7,6 +7,8 @@ max_iterations: ${if_cuda:2000,1000}
 max_minutes: ${if_cuda:60,10}  # wall-clock budget; training stops at whichever comes first
 eval_every: ${if_cuda:50,20}   # iterations between ADD-AUC evaluations (0: only at the end)
 checkpoint_every: 10
+profile: false               # log the policy / environment / reward-normalisation share of each collection
+                             # (synchronises the GPU around each part, so a little slower)
 ppo:
   hidden: [512, 512, 256, 128]
   lr: 3.0e-4

@@ -42,6 +42,10 @@ COLUMNS = (
     "entropy",
     "time_collect_s",
     "time_update_s",
+    "time_iteration_s",
+    "time_policy_s",  # these three with rl.profile=true: parts of time_collect_s
+    "time_env_s",
+    "time_reward_norm_s",
 )
 
 

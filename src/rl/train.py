@@ -24,7 +24,7 @@ from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum
 from src.rl.env import BimanualEnv, make_env
 from src.rl.logger import Logger
 from src.rl.ppo import PPO, PPOConfig
-from src.rl.rollout import collect, make_buffer
+from src.rl.rollout import collect, make_buffer, profiled
 
 log = logging.getLogger("train")
 
@@ -145,9 +145,14 @@ class Trainer:
             env.act_dim,
             self.iteration,
         )
+        parts: dict[str, float] = {}  # rl.profile: seconds per part of the collection, per iteration
+        actors = (env, self.ppo.act, self.ppo.return_norm)
+        if cfg.rl.get("profile", False):
+            actors = profiled(*actors, parts)
         while self.iteration < int(cfg.rl.max_iterations) and time.perf_counter() - start < budget:
             t0 = time.perf_counter()
-            obs, infos = collect(env, self.ppo.act, buffer, obs, self.ppo.return_norm)
+            parts.clear()
+            obs, infos = collect(actors[0], actors[1], buffer, obs, actors[2])
             t1 = time.perf_counter()
             update = self.ppo.update(buffer)
             t2 = time.perf_counter()
@@ -165,12 +170,14 @@ class Trainer:
                 env_steps_per_s=env.num_envs * int(cfg.rl.horizon) / (t1 - t0),
                 time_collect_s=t1 - t0,
                 time_update_s=t2 - t1,
+                **{f"time_{k}_s": v for k, v in parts.items()},
                 **settings,
             )
             self.wall = time.perf_counter() - start
             every = int(cfg.rl.eval_every)
             if every and self.iteration % every == 0:
                 row["add_auc"], row["add_auc_std"] = self.evaluate()
+            row["time_iteration_s"] = time.perf_counter() - t0  # with bookkeeping, curriculum and evaluation
             logger.log(row)
             if self.iteration % int(cfg.rl.checkpoint_every) == 0:
                 self.save("last")
