@@ -7,13 +7,13 @@ task), hence `next/terminated` equals `next/done`.
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
 from types import SimpleNamespace
 from typing import Protocol
 
 import torch
 from tensordict import TensorDict
+
+from src.sim.timing import timed
 
 
 class BatchedEnv(Protocol):
@@ -27,27 +27,9 @@ class BatchedEnv(Protocol):
     def step(self, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, dict]: ...
 
 
-def timed(fn: Callable, parts: dict[str, float], key: str, device: torch.device) -> Callable:
-    """`fn` adding its wall time, device work included, to parts[key]: the synchronisations this needs
-    slow the loop a little, so it is for profiling runs (`rl.profile=true`) only."""
-
-    def sync() -> None:
-        if device.type == "cuda":
-            torch.cuda.synchronize(device)
-
-    def run(*args):
-        sync()
-        t = time.perf_counter()
-        out = fn(*args)
-        sync()
-        parts[key] = parts.get(key, 0.0) + time.perf_counter() - t
-        return out
-
-    return run
-
-
 def profiled(env: BatchedEnv, policy, reward_fn, parts: dict[str, float]):
-    """(env, policy, reward_fn) for `collect` that time themselves into `parts` (policy, env, reward_norm)."""
+    """(env, policy, reward_fn) for `collect` that time themselves into `parts` (policy, env, reward_norm);
+    synchronised, so for profiling runs (`rl.profile=true`) only."""
     dev = env.device
     env_timed = SimpleNamespace(step=timed(env.step, parts, "env", dev))
     return env_timed, timed(policy, parts, "policy", dev), timed(reward_fn, parts, "reward_norm", dev)

@@ -146,13 +146,13 @@ class Trainer:
             self.iteration,
         )
         parts: dict[str, float] = {}  # rl.profile: seconds per part of the collection, per iteration
-        actors = (env, self.ppo.act, self.ppo.return_norm)
+        stepper, policy, reward_fn = env, self.ppo.act, self.ppo.return_norm
         if cfg.rl.get("profile", False):
-            actors = profiled(*actors, parts)
+            stepper, policy, reward_fn = profiled(env, policy, reward_fn, parts)
         while self.iteration < int(cfg.rl.max_iterations) and time.perf_counter() - start < budget:
             t0 = time.perf_counter()
             parts.clear()
-            obs, infos = collect(actors[0], actors[1], buffer, obs, actors[2])
+            obs, infos = collect(stepper, policy, buffer, obs, reward_fn)
             t1 = time.perf_counter()
             update = self.ppo.update(buffer)
             t2 = time.perf_counter()

@@ -11,19 +11,14 @@ from __future__ import annotations
 
 import logging
 import time
-from collections import defaultdict
 
 import torch
 from omegaconf import DictConfig
 
 from src.entry import stage_main
+from src.sim.timing import sync, timed
 
 log = logging.getLogger("bench")
-
-
-def _sync(device: torch.device) -> None:
-    if device.type == "cuda":
-        torch.cuda.synchronize(device)
 
 
 def device_name(device: torch.device) -> str:
@@ -38,11 +33,11 @@ def time_physics(env, steps: int, warmup: int) -> float:
     b = env.backend
     for _ in range(warmup):
         b.step()
-    _sync(env.device)
+    sync(env.device)
     t0 = time.perf_counter()
     for _ in range(steps):
         b.step()
-    _sync(env.device)
+    sync(env.device)
     return env.num_envs * b.substeps * steps / (time.perf_counter() - t0)
 
 
@@ -51,13 +46,13 @@ def time_env(env, steps: int, warmup: int) -> float:
     actions = [torch.rand(env.num_envs, env.act_dim, generator=g, device=env.device) * 2 - 1 for _ in range(8)]
     for i in range(warmup):
         env.step(actions[i % 8])
-    _sync(env.device)
+    sync(env.device)
     t0 = time.perf_counter()
     unstable = torch.zeros((), device=env.device)
     for i in range(steps):
         env.step(actions[i % 8])
         unstable += env.backend.unstable().sum()
-    _sync(env.device)
+    sync(env.device)
     rate = env.num_envs * steps / (time.perf_counter() - t0)
     share = 100 * unstable.item() / (env.num_envs * steps)
     log.info("unstable or overflowed worlds: %.3f %% of world-steps", share)
@@ -66,27 +61,22 @@ def time_env(env, steps: int, warmup: int) -> float:
 
 def profile_env(env, steps: int) -> dict[str, float]:
     """Seconds per environment step in each part, measured with device synchronisation around each."""
-    parts: dict[str, float] = defaultdict(float)
+    parts: dict[str, float] = {}
     a = torch.zeros(env.num_envs, env.act_dim, device=env.device)
 
-    def timed(name, fn, *args):
-        _sync(env.device)
-        t = time.perf_counter()
-        out = fn(*args)
-        _sync(env.device)
-        parts[name] += time.perf_counter() - t
-        return out
+    def part(name, fn, *args):
+        return timed(fn, parts, name, env.device)(*args)
 
     for _ in range(steps):
-        timed("actions+controller", env._apply, a)
-        timed("physics", env.backend.step)
+        part("actions+controller", env._apply, a)
+        part("physics", env.backend.step)
         env.t = env.t + 1
-        s = timed("read state", env.read)
-        unstable = timed("stability check", env.backend.unstable)
-        terms = timed("rewards", env.reward_terms, s, a)
-        done = timed("terminations", env.terminated, s, terms, unstable) | (env.t >= env.T - 1)
-        timed("resets", env.reset, done)
-        timed("observations", env.observe)
+        s = part("read state", env.read)
+        unstable = part("stability check", env.backend.unstable)
+        terms = part("rewards", env.reward_terms, s, a)
+        done = part("terminations", env.terminated, s, terms, unstable) | (env.t >= env.T - 1)
+        part("resets", env.reset, done)
+        part("observations", env.observe)
     return {k: v / steps for k, v in parts.items()}
 
 
