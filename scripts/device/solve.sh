@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Time to solve (one GPU): solve.sh "<clip> [<clip> ...]" [minutes=8] [methods=ours task_aux objdex] [hand=allegro]
+# <minutes> is the wall-clock budget of each run counted from the start of the kernel build, as the bar
+# ("ADD-AUC >= 0.8 within 8 minutes, kernel compilation included") counts it.
 # A method may carry overrides for its runs, joined by @: "ours ours@env.terminations.early_task=0.5".
 # First builds the MuJoCo Warp kernels once (timed: a fresh machine pays this before any run), then
-# trains every (method, clip) side by side for <minutes> of training each (setup not counted) with
+# trains every (method, clip) side by side for what is left of <minutes> (each run's own setup not counted) with
 # frequent evaluation, and writes the time-to-solve table (ADD-AUC at 2, 4, 8 minutes of wall time, the
 # kernel build included; minutes to 0.8) to $OUT.
 set -uo pipefail
@@ -19,6 +21,8 @@ for c in $clips; do for m in $methods; do
   overrides=""; [[ $m == *@* ]] && overrides=${m#*@}
   specs+=("${m%%@*}:$c:$hand:${overrides//@/ }")
 done; done
-EXTRA="${EXTRA:-rl.eval_every=10}" bash scripts/device/train.sh "$minutes" "${specs[@]}"
+train_min=$(python -c "print(round(max(0.5, $minutes - $compile_s / 60), 2))")
+echo "training budget per run: $train_min min" | tee -a "$out/solve.txt"
+EXTRA="${EXTRA:-rl.eval_every=10}" bash scripts/device/train.sh "$train_min" "${specs[@]}"
 # the table (the curves figure is redrawn here from the logs in logs.tar.gz)
 python -m src.eval.curves outputs/runs eval.startup_s=$compile_s | tee -a "$out/solve.txt"
