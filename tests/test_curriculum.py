@@ -74,6 +74,26 @@ def test_floor_and_hard_stop_zero_the_gains():
     assert h.kp == 0.0
 
 
+def test_pace_keeps_decays_on_schedule_without_progress():
+    # floor 0.12 with decay 0.5: 3.06 decays to the floor, one due every 0.327 of hard_stop
+    c = make(floor=0.12, hard_stop=1.0, pace=True)
+    kps = []
+    for it in range(10):
+        feed(c, task=0.1)  # never good enough for a gated decay
+        c.update(it, progress=it / 10)
+        kps.append(c.kp)
+    assert kps[:4] == [400.0] * 4  # progress up to 0.3: on pace with no decay
+    assert kps[4:7] == [200.0] * 3 and kps[7:] == [100.0] * 3
+    assert c.decays == 2 and c.active
+    c.update(10, progress=1.0)
+    assert c.kp == 0.0
+    slow = make(floor=0.12, hard_stop=1.0)  # without pace the same run holds, then drops at the hard stop
+    for it in range(10):
+        feed(slow, task=0.1)
+        slow.update(it, progress=it / 10)
+    assert slow.kp == 400.0
+
+
 def test_sampled_gains_and_state_round_trip():
     c = make(lower_ratio=0.8)
     g = c.sample(1000, torch.device("cpu"), torch.Generator().manual_seed(0))

@@ -6,7 +6,8 @@ per-step episode rewards pass their thresholds; below a floor they are set to ze
 used `hard_stop` of its budget (iterations or wall time, whichever is further) they are zero regardless.
 As in the reference, gains are sampled per world and per DoF in [lower_ratio * gain, gain] after each
 decay, there is a wait at the start and after each decay, and a decay also needs episodes that reach
-(nearly) the end of the clip.
+(nearly) the end of the clip. With `pace`, a decay also happens whenever the gains are behind an even
+schedule that reaches the floor at the hard stop, so a short budget ends in small steps, not a cliff.
 
 `ManipTransSchedule` is the ManipTrans baseline: exponential schedules for gravity (0 -> 9.81), friction
 (4 -> 1) and the early-termination error thresholds, stepped every `interval` of the training budget and
@@ -50,6 +51,7 @@ class VirtualControllerCurriculum:
     min_length_frac: float = 0.98  # mean episode length / clip length needed for a decay
     floor: float = 0.05  # kp below floor * kp_init -> zero
     hard_stop: float = 0.8  # fraction of the training budget after which gains are zero
+    pace: bool = False  # also decay whenever behind the even pace that reaches the floor at hard_stop
     # state
     kp: float = field(init=False)
     kv: float = field(init=False)
@@ -83,6 +85,17 @@ class VirtualControllerCurriculum:
         h = self.history["length"]
         return len(h) == self.window and sum(h) / len(h) >= self.min_length_frac
 
+    def behind(self, progress: float) -> bool:
+        """With `pace`: fewer decays so far than an even schedule from kp_init to the floor at hard_stop.
+
+        Short budgets need this: gated decays every `gap` iterations may get only part of the way before
+        the hard stop, which then drops the gains to zero in one step.
+        """
+        if not (self.pace and self.active and 0.0 < self.decay_kp < 1.0):
+            return False
+        needed = math.log(self.floor) / math.log(self.decay_kp)  # decays from kp_init to the floor
+        return self.decays < math.floor(progress / self.hard_stop * needed)
+
     def update(self, iteration: int, progress: float = 0.0) -> bool:
         """Advance the state machine; True when the gains changed (the caller resamples them).
 
@@ -90,7 +103,7 @@ class VirtualControllerCurriculum:
         """
         if self.active and progress >= self.hard_stop:
             self.kp = self.kv = 0.0
-        elif self.ready(iteration):
+        elif self.ready(iteration) or self.behind(progress):
             self.kp *= self.decay_kp
             self.kv *= self.decay_kv
             self.decays += 1
@@ -157,6 +170,17 @@ class ManipTransSchedule:
         }
         v["gravity"] = 9.81 - v["gravity"]
         return v
+
+    def behind(self, progress: float) -> bool:
+        """With `pace`: fewer decays so far than an even schedule from kp_init to the floor at hard_stop.
+
+        Short budgets need this: gated decays every `gap` iterations may get only part of the way before
+        the hard stop, which then drops the gains to zero in one step.
+        """
+        if not (self.pace and self.active and 0.0 < self.decay_kp < 1.0):
+            return False
+        needed = math.log(self.floor) / math.log(self.decay_kp)  # decays from kp_init to the floor
+        return self.decays < math.floor(progress / self.hard_stop * needed)
 
     def update(self, iteration: int, progress: float = 0.0) -> bool:
         """True when the scheduled values changed."""
