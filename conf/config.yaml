@@ -56,7 +56,8 @@ data:
     tilt_deg: [5, 12]     # tilt toward the person while lifted
     lid_deg: [60, 85]     # how far the lid is opened
 
-env:                  # the environment shared by every method (methods override parts of it)
+env:                  # the environment shared by every method; a method's own actions, rewards and terminations
+                      # (method.actions, ...) take precedence over these
   actions:
     mode: hybrid        # hybrid | absolute | residual | kinematic (src/rl/actions.py)
     wrist_trans_scale: 0.1   # m, s_T: wrist translation residual per unit action (paper: 10 cm)
@@ -72,9 +73,10 @@ env:                  # the environment shared by every method (methods override
     force_threshold: 500.0         # N, contact force above this is penalised
   terminations:
     drop_below: 0.30    # m below the support's top: the object fell
-    early_task: 0.0     # >0 ends an episode whose running mean task reward falls below it (reference -ert: 0.5)
-    max_keypoint_error: 0.0   # m, >0 ends an episode whose mean keypoint error to the reference exceeds it
-    max_object_error: 0.0     # m, the same for the object position error
+    early_task: 0.5     # >0 ends an episode whose running mean task reward falls below it (reference -ert: 0.5)
+    max_keypoint_error: 0.08  # m, >0 ends an episode whose mean keypoint error to the reference exceeds it
+    max_object_error: 0.05    # m, the same for the object position error (with the keypoint limit, what
+                              # let `ours` solve the short clip in 6 minutes on an H100: README)
     max_object_rotation: 0.0  # rad, the same for the object rotation error
   observations: {qvel: 0.1, ang_vel: 0.25, lin_vel: 2.0, force: 0.01, clip: 5.0}
   probe_points: 300     # object surface points per part used for fingertip distances

@@ -32,6 +32,18 @@ def test_defaults_and_overrides(compose):
     assert cfg.run.dir == "outputs/runs/default/schunk/ketchup-30-230/ours/seed3"
 
 
+def test_method_settings_take_precedence_over_env(compose):
+    from src.rl.env import env_settings
+
+    ours = env_settings(compose("method=ours"))["terminations"]
+    assert (ours["early_task"], ours["max_object_error"], ours["max_keypoint_error"]) == (0.5, 0.05, 0.08)
+    assert env_settings(compose("method=maniptrans"))["terminations"]["early_task"] == 0.0
+    off = env_settings(compose("method=task_aux", "env.terminations.max_keypoint_error=0"))["terminations"]
+    assert off["max_keypoint_error"] == 0.0 and off["early_task"] == 0.5
+    objdex = env_settings(compose("method=objdex"))["rewards"]
+    assert objdex["weights"]["imitation"] == 0.0 and objdex["task_betas"] == [1.0, 20.0, 5.0]
+
+
 def test_sim_presets_inherit(compose):
     for backend in ("warp", "cpu"):
         cfg = compose(f"sim={backend}")

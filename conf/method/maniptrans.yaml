@@ -11,3 +11,6 @@ curriculum:
   eps_finger: [0.1, 0.05]    # m, mean keypoint error that ends an episode
   eps_pos: [0.1, 0.03]       # m
   eps_rot: [1.57, 0.52]      # rad
+terminations:
+  early_task: 0.0       # its schedule of error thresholds replaces env.terminations.max_*; the measured recipe
+                        # (README) ended no episode on the task reward

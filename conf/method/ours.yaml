@@ -16,5 +16,6 @@ curriculum:
   gap: 10               # iterations between decays
   min_length_frac: 0.9  # episodes must reach this fraction of the clip
   floor: 0.02           # kp below floor * kp_init -> zero
-  pace: false           # true: also decay whenever behind an even schedule that reaches the floor at hard_stop
+  pace: true            # also decay whenever behind an even schedule that reaches the floor at hard_stop, so a
+                        # short budget ends in small steps, not a cliff (false: the reference's behaviour)
   hard_stop: 0.7        # fraction of the training budget (iterations or minutes) after which the gains are zero

@@ -303,7 +303,8 @@ def env_settings(cfg) -> dict:
     """The environment part of the config with the method's overrides merged in, as plain containers."""
     from omegaconf import OmegaConf
 
-    merged = OmegaConf.merge(cfg.env, {k: cfg.method[k] for k in ("actions", "rewards") if k in cfg.method})
+    own = {k: cfg.method[k] for k in ("actions", "rewards", "terminations") if k in cfg.method}
+    merged = OmegaConf.merge(cfg.env, own)
     return OmegaConf.to_container(merged, resolve=True)
 
 
