@@ -91,7 +91,7 @@ class VirtualControllerCurriculum:
         Short budgets need this: gated decays every `gap` iterations may get only part of the way before
         the hard stop, which then drops the gains to zero in one step.
         """
-        if not (self.pace and self.active and 0.0 < self.decay_kp < 1.0):
+        if not (self.pace and self.active and 0.0 < self.decay_kp < 1.0 and 0.0 < self.floor < 1.0):
             return False
         needed = math.log(self.floor) / math.log(self.decay_kp)  # decays from kp_init to the floor
         return self.decays < math.floor(progress / self.hard_stop * needed)
@@ -170,17 +170,6 @@ class ManipTransSchedule:
         }
         v["gravity"] = 9.81 - v["gravity"]
         return v
-
-    def behind(self, progress: float) -> bool:
-        """With `pace`: fewer decays so far than an even schedule from kp_init to the floor at hard_stop.
-
-        Short budgets need this: gated decays every `gap` iterations may get only part of the way before
-        the hard stop, which then drops the gains to zero in one step.
-        """
-        if not (self.pace and self.active and 0.0 < self.decay_kp < 1.0):
-            return False
-        needed = math.log(self.floor) / math.log(self.decay_kp)  # decays from kp_init to the floor
-        return self.decays < math.floor(progress / self.hard_stop * needed)
 
     def update(self, iteration: int, progress: float = 0.0) -> bool:
         """True when the scheduled values changed."""
