@@ -149,14 +149,16 @@ def precompile(
     t0 = time.perf_counter()
     variants = discover(fns, device)
     todo = missing(variants, device) if wp.config.cache_kernels else []
+    made = 0
     if workers > 1 and todo:
         failed = fill_cache(model, sizes, device, todo, workers)
         if failed:
             log.warning("%d kernel-compile workers failed; their modules compile here", failed)
+        made = len(todo) - len(missing(variants, device))  # counted in the cache, not assumed
     t1 = time.perf_counter()
     for module, bd in variants:
         module.load(device, bd)
-    stats = {"variants": float(len(variants)), "compiled_by_workers": float(len(todo) if workers > 1 else 0)}
+    stats = {"variants": float(len(variants)), "compiled_by_workers": float(made)}
     stats |= {"workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
     log.info(
         "kernels: %d module variants, %d compiled by workers in %.1f s, then loaded here in %.1f s",
