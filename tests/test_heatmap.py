@@ -11,7 +11,7 @@ from src import artifacts
 from src.artifacts import Provenance
 
 
-def write_eval(path, method, hand, clip, seed, auc):
+def write_eval(path, method, hand, clip, seed, auc, train_wall_s=None):
     E, T, S = 2, 5, 11
     arrays = {
         "achieved": np.zeros((E, T, 8), np.float32),
@@ -23,6 +23,8 @@ def write_eval(path, method, hand, clip, seed, auc):
         "add_auc": np.full(E, auc, np.float32),
     }
     meta = {"method": method, "hand": hand, "clip": clip, "seed": seed, "run_dir": str(path.parent.parent)}
+    if train_wall_s is not None:
+        meta["train_wall_s"] = train_wall_s
     artifacts.save(path, "eval", arrays, Provenance("eval", {"m": method, "h": hand, "c": clip, "s": seed}), meta)
 
 
@@ -36,7 +38,8 @@ def test_heatmap_from_fabricated_sweep(tmp_path):
                 for s in (0, 1):
                     auc = 0.5 + 0.1 * s + (0.2 if m == "ours" else 0.0)
                     values.setdefault((m, h, c), []).append(auc)
-                    write_eval(tmp_path / m / h / c / f"seed{s}" / "eval" / "best-eval.npz", m, h, c, s, auc)
+                    path = tmp_path / m / h / c / f"seed{s}" / "eval" / "best-eval.npz"
+                    write_eval(path, m, h, c, s, auc, train_wall_s=120.0 + 120 * s if m == "ours" else None)
     # a last-checkpoint eval of the same run must not count twice
     write_eval(
         tmp_path / "ours" / "allegro" / "lidbox-0-100" / "seed0" / "eval" / "last-eval.npz",
@@ -57,8 +60,11 @@ def test_heatmap_from_fabricated_sweep(tmp_path):
     assert float(got[("ours", "allegro", "lidbox-0-100")]["add_auc_mean"]) == np.float32(np.mean([0.7, 0.8]))
     assert got[("ours", "allegro", "lidbox-0-100")]["seeds"] == "2"
     assert got[("objdex", "inspire", "lidbox-0-300")]["seeds"] == "0"
+    assert got[("ours", "allegro", "lidbox-0-100")]["train_minutes"] == "3.00"  # mean of 2 and 4 minutes
+    assert got[("objdex", "allegro", "lidbox-0-100")]["train_minutes"] == ""  # not recorded
     md = (tmp_path / "figures" / "results.md").read_text()
     assert "not run" in md and "| ours | schunk |" in md
+    assert "| ours | allegro | 0.750 +- 0.050 (n=2, 3.0 min) |" in md
 
 
 def test_heatmap_grid_lists_cells_no_run_filled(tmp_path):

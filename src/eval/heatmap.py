@@ -56,20 +56,36 @@ def collect(root: Path) -> list[dict]:
 def summarise(
     records: list[dict], expected: dict[str, list[str]] | None = None
 ) -> tuple[list[str], list[str], list[str], dict]:
-    """Sorted methods, hands, clips and {(method, hand, clip): (mean, std, n_seeds)}.
+    """Sorted methods, hands, clips and {(method, hand, clip): (mean, std, n_seeds, train_minutes)}.
+
+    train_minutes is the mean wall time of training behind the evaluated checkpoints (None where no run
+    recorded it, e.g. `kinematic`, which does not train).
 
     `expected` {"methods"|"hands"|"clips": names} adds rows and columns that no run filled (shown as not run).
     """
     groups: dict[tuple, list[float]] = defaultdict(list)
+    walls: dict[tuple, list[float]] = defaultdict(list)
     for r in records:
-        groups[(r["method"], r["hand"], r["clip"])].append(r["add_auc"])
+        key = (r["method"], r["hand"], r["clip"])
+        groups[key].append(r["add_auc"])
+        if r.get("train_wall_s") is not None:
+            walls[key].append(r["train_wall_s"] / 60)
     expected = expected or {}
     found = [{k[i] for k in groups} | set(expected.get(name) or ()) for i, name in enumerate(GRID)]
     order = ["ours", "task_aux", "objdex", "maniptrans", "kinematic"]
     methods = sorted(found[0], key=lambda m: (order.index(m) if m in order else 99, m))
     hands, clips = sorted(found[1]), sorted(found[2])
-    cells = {k: (float(np.mean(v)), float(np.std(v)), len(v)) for k, v in groups.items()}
+    cells = {
+        k: (float(np.mean(v)), float(np.std(v)), len(v), float(np.mean(walls[k])) if walls[k] else None)
+        for k, v in groups.items()
+    }
     return methods, hands, clips, cells
+
+
+def cell_text(v: tuple) -> str:
+    """`0.849 +- 0.000 (n=1, 5.7 min)`: the minutes only where the runs recorded their training time."""
+    minutes = "" if v[3] is None else f", {v[3]:.1f} min"
+    return f"{v[0]:.3f} +- {v[1]:.3f} (n={v[2]}{minutes})"
 
 
 def write_tables(out: Path, methods, hands, clips, cells) -> tuple[Path, Path]:
@@ -79,15 +95,17 @@ def write_tables(out: Path, methods, hands, clips, cells) -> tuple[Path, Path]:
         row = []
         for c in clips:
             v = cells.get((m, h, c))
-            row.append(f"{v[0]:.3f} +- {v[1]:.3f} (n={v[2]})" if v else "not run")
+            row.append(cell_text(v) if v else "not run")
         lines.append(f"| {m} | {h} | " + " | ".join(row) + " |")
-    write_text_atomic(md, "ADD-AUC, mean +- std over seeds (n = seeds).\n\n" + "\n".join(lines) + "\n")
+    head = "ADD-AUC, mean +- std over seeds (n = seeds; min = minutes of training behind the evaluated checkpoint).\n\n"
+    write_text_atomic(md, head + "\n".join(lines) + "\n")
     buf = io.StringIO()
     w = csv.writer(buf)
-    w.writerow(["method", "hand", "clip", "add_auc_mean", "add_auc_std", "seeds"])
+    w.writerow(["method", "hand", "clip", "add_auc_mean", "add_auc_std", "seeds", "train_minutes"])
     for m, h, c in itertools.product(methods, hands, clips):
         v = cells.get((m, h, c))
-        w.writerow([m, h, c, *(f"{x:.4f}" for x in v[:2]), v[2]] if v else [m, h, c, "", "", 0])
+        minutes = "" if not v or v[3] is None else f"{v[3]:.2f}"
+        w.writerow([m, h, c, *(f"{x:.4f}" for x in v[:2]), v[2], minutes] if v else [m, h, c, "", "", 0, ""])
     write_text_atomic(cs, buf.getvalue())
     return md, cs
 

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The method x hand comparison on one GPU:
+#   compare.sh <minutes> "<hand> ..." ["<clip> ..."] ["<method> ..."]
+# <minutes> is the wall budget of the whole call's training, counted from the start of the kernel builds
+# (as solve.sh counts it). Builds each hand's MuJoCo Warp kernels once (timed into $OUT/build.txt), so the
+# side-by-side runs load them instead of each compiling its own, then trains every (hand, clip, method)
+# with train.sh for what is left. Then: python -m src.eval.heatmap <results folder>.
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+minutes=$1; hands=$2; clips=${3:-"lidbox-0-100 lidbox-0-300"}
+methods=${4:-"ours task_aux objdex maniptrans kinematic"}
+out=${OUT:-outputs/device}; mkdir -p "$out"
+SECONDS=0
+for h in $hands; do
+  start=$SECONDS
+  python -m src.sim.bench hand=$h clip=${clips%% *} sim=warp num_envs=64 steps=5 bench.warmup=1 \
+    paths.cache=outputs/devcache > /tmp/build-$h.log 2>&1 || { tail -20 /tmp/build-$h.log; exit 1; }
+  echo "kernel build and scene ($h): $((SECONDS - start)) s" | tee -a "$out/build.txt"
+done
+train_min=$(python -c "print(round(max(0.5, $minutes - $SECONDS / 60), 2))")
+echo "training budget per run: $train_min min" | tee -a "$out/build.txt"
+specs=()
+for h in $hands; do for c in $clips; do for m in $methods; do specs+=("$m:$c:$h"); done; done; done
+bash scripts/device/train.sh "$train_min" "${specs[@]}"
