@@ -76,3 +76,20 @@ def test_heatmap_grid_lists_cells_no_run_filled(tmp_path):
     assert "| objdex | schunk | not run |" in md and "| ours | schunk | not run |" in md
     bad = run_module("src.eval.heatmap", str(tmp_path), "eval.grid={hand:[allegro]}")
     assert bad.returncode != 0 and "eval.grid" in bad.stderr
+
+
+def test_heatmap_joins_several_results_folders(tmp_path):
+    write_eval(tmp_path / "gpu" / "a" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.8)
+    write_eval(tmp_path / "cpu" / "b" / "eval" / "kinematic-eval.npz", "kinematic", "schunk", "lidbox-0-100", 0, 0.4)
+    figures = tmp_path / "joined"
+    both = f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'cpu'}]"
+    r = run_module("src.eval.heatmap", both, f"eval.figures_dir={figures}")
+    assert r.returncode == 0, r.stderr
+    md = (figures / "results.md").read_text()
+    assert "| ours | allegro | 0.800 +- 0.000 (n=1) |" in md
+    assert "| kinematic | schunk | 0.400 +- 0.000 (n=1) |" in md
+    assert "| ours | schunk | not run |" in md
+    twice = run_module("src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'gpu'}]")
+    assert twice.returncode != 0 and "ours allegro lidbox-0-100 seed 0" in twice.stderr
+    missing = run_module("src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'nope'}]")
+    assert missing.returncode != 0 and "eval.sweep_dir" in missing.stderr and "nope" in missing.stderr

@@ -1,4 +1,5 @@
-"""Entry `python -m src.eval.heatmap [dir]`: every eval artifact under `dir` (default: outputs/) summarised
+"""Entry `python -m src.eval.heatmap [dir]`: every eval artifact under `dir` (default: outputs/; a list
+`eval.sweep_dir=[a,b]` joins several results folders) summarised
 as the hand x clip ADD-AUC heatmap (one panel per method), a grouped bar chart of methods per clip, and the
 same numbers as Markdown and CSV tables (mean and std over seeds). Cells without a run say so.
 The last line printed is the heatmap PNG.
@@ -51,6 +52,20 @@ def collect(root: Path) -> list[dict]:
                 "train_wall_s": m.get("train_wall_s"),
             }
     return list(per_run.values())
+
+
+def check_unique(records: list[dict]) -> None:
+    """Two runs of one (method, hand, clip, seed) would count as two seeds: refuse, naming both."""
+    seen: dict[tuple, str] = {}
+    for r in records:
+        key = (r["method"], r["hand"], r["clip"], r["seed"])
+        if key in seen:
+            raise StageError(
+                f"{seen[key]} and {r['path']} are both {' '.join(map(str, key[:3]))} seed {key[3]}: runs of other"
+                " settings (run.tag) or a folder given twice would count as two seeds; pass folders that hold"
+                " one run per seed"
+            )
+        seen[key] = r["path"]
 
 
 def summarise(
@@ -160,10 +175,12 @@ def draw(out: Path, methods, hands, clips, cells) -> Path:
     return heat
 
 
-def heatmap(root: Path, out: Path, expected: dict[str, list[str]] | None = None) -> Path:
-    records = collect(root)
+def heatmap(roots: list[Path], out: Path, expected: dict[str, list[str]] | None = None) -> Path:
+    records = [r for root in roots for r in collect(root)]
     if not records:
-        raise StageError(f"{root}: no eval artifacts found (*-eval.npz); run python -m src.eval.evaluate first")
+        where = ", ".join(map(str, roots))
+        raise StageError(f"{where}: no eval artifacts found (*-eval.npz); run python -m src.eval.evaluate first")
+    check_unique(records)
     out.mkdir(parents=True, exist_ok=True)
     methods, hands, clips, cells = summarise(records, expected)
     md, cs = write_tables(out, methods, hands, clips, cells)
@@ -181,12 +198,16 @@ def heatmap(root: Path, out: Path, expected: dict[str, list[str]] | None = None)
 
 @stage_main("heatmap", "collect eval results and draw the hand x clip ADD-AUC heatmap and tables", "eval.sweep_dir")
 def main(cfg: DictConfig) -> Path:
-    root = Path(cfg.eval.sweep_dir) if cfg.eval.sweep_dir else Path(cfg.paths.outputs)
-    out = root / "figures" if cfg.eval.sweep_dir else Path(cfg.paths.outputs) / "figures"
+    dirs = cfg.eval.sweep_dir
+    roots = [Path(d) for d in ([dirs] if isinstance(dirs, str) else dirs)] if dirs else [Path(cfg.paths.outputs)]
+    for root in roots:
+        if not root.is_dir():
+            raise StageError(f"eval.sweep_dir: {root} is not a folder")
+    out = Path(cfg.eval.figures_dir) if cfg.eval.get("figures_dir") else roots[0] / "figures"
     grid = OmegaConf.to_container(cfg.eval.grid, resolve=True) if cfg.eval.get("grid") else None
     if grid and set(grid) - set(GRID):
         raise StageError(f"eval.grid: unknown keys {sorted(set(grid) - set(GRID))}; expected some of {list(GRID)}")
-    return heatmap(root, out, grid)
+    return heatmap(roots, out, grid)
 
 
 if __name__ == "__main__":
