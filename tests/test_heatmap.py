@@ -11,7 +11,7 @@ from src import artifacts
 from src.artifacts import Provenance
 
 
-def write_eval(path, method, hand, clip, seed, auc, train_wall_s=None):
+def write_eval(path, method, hand, clip, seed, auc, train_wall_s=None, tag="", run_dir=None):
     E, T, S = 2, 5, 11
     arrays = {
         "achieved": np.zeros((E, T, 8), np.float32),
@@ -22,10 +22,12 @@ def write_eval(path, method, hand, clip, seed, auc, train_wall_s=None):
         "success": np.ones((E, S), np.float32),
         "add_auc": np.full(E, auc, np.float32),
     }
-    meta = {"method": method, "hand": hand, "clip": clip, "seed": seed, "run_dir": str(path.parent.parent)}
+    run_dir = run_dir or str(path.parent.parent)
+    meta = {"method": method, "hand": hand, "clip": clip, "seed": seed, "run_dir": run_dir}
     if train_wall_s is not None:
         meta["train_wall_s"] = train_wall_s
-    artifacts.save(path, "eval", arrays, Provenance("eval", {"m": method, "h": hand, "c": clip, "s": seed}), meta)
+    config = {"run": {"run": {"tag": tag}, "m": method, "h": hand, "c": clip, "s": seed}}
+    artifacts.save(path, "eval", arrays, Provenance("eval", config), meta)
 
 
 def test_heatmap_from_fabricated_sweep(tmp_path):
@@ -85,6 +87,7 @@ def test_heatmap_joins_several_results_folders(tmp_path):
     both = f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'cpu'}]"
     r = run_module("src.eval.heatmap", both, f"eval.figures_dir={figures}")
     assert r.returncode == 0, r.stderr
+    assert not (tmp_path / "gpu" / "figures").exists()  # joined figures never land in one of the folders
     md = (figures / "results.md").read_text()
     assert "| ours | allegro | 0.800 +- 0.000 (n=1) |" in md
     assert "| kinematic | schunk | 0.400 +- 0.000 (n=1) |" in md
@@ -93,3 +96,25 @@ def test_heatmap_joins_several_results_folders(tmp_path):
     assert twice.returncode != 0 and "ours allegro lidbox-0-100 seed 0" in twice.stderr
     missing = run_module("src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'nope'}]")
     assert missing.returncode != 0 and "eval.sweep_dir" in missing.stderr and "nope" in missing.stderr
+
+
+def test_heatmap_keeps_variants_apart_and_one_run_once(tmp_path):
+    # two variants of one seed (run.tag) are two methods, not two seeds
+    write_eval(tmp_path / "a" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.8, tag="-pace_true")
+    write_eval(tmp_path / "b" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.4)
+    # one run evaluated twice, its stored run_dir spelled differently (relative, then absolute)
+    write_eval(tmp_path / "c" / "eval" / "best-eval.npz", "objdex", "allegro", "lidbox-0-100", 0, 0.5, run_dir="rel/c")
+    write_eval(tmp_path / "c" / "eval" / "last-eval.npz", "objdex", "allegro", "lidbox-0-100", 0, 0.1, run_dir="/abs/c")
+    r = run_module("src.eval.heatmap", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    md = (tmp_path / "figures" / "results.md").read_text()
+    assert "| ours | allegro | 0.400 +- 0.000 (n=1) |" in md
+    assert "| ours-pace_true | allegro | 0.800 +- 0.000 (n=1) |" in md
+    assert "| objdex | allegro | 0.500 +- 0.000 (n=1) |" in md  # the best checkpoint's eval, once
+    rows = [line.split(" | ")[0] for line in md.splitlines() if line.startswith("| ") and "---" not in line]
+    assert rows[1:] == ["| ours", "| ours-pace_true", "| objdex"]  # a variant sorts after its method
+
+
+def test_curves_refuses_a_list_of_folders(tmp_path):
+    r = run_module("src.eval.curves", f"eval.sweep_dir=[{tmp_path},{tmp_path}]")
+    assert r.returncode != 0 and "eval.sweep_dir" in r.stderr and "one folder" in r.stderr

@@ -6,8 +6,9 @@ tau_max: 0.10            # m, upper end of the ADD thresholds
 thresholds: 101          # points of the stored success curve
 target: null             # run directory or checkpoint to evaluate (the positional argument); null: run.dir
 sweep_dir: null          # heatmap: folder searched for eval artifacts (the positional argument), or a list of
-                         # folders; null: paths.outputs
-figures_dir: null        # heatmap: where its figures and tables go; null: <first sweep_dir>/figures
+                         # folders (heatmap only; curves takes one); null: paths.outputs
+figures_dir: null        # heatmap: where its figures and tables go; null: <sweep_dir>/figures, or
+                         # <paths.outputs>/figures for a list of folders
 grid: null               # heatmap: cells expected even if no run filled them ("not run"), e.g.
                          # {methods: [ours, objdex], hands: [allegro, schunk], clips: [lidbox-0-100]}
 solve_marks: [2, 4, 8]   # curves: minutes at which the time-to-solve table reads ADD-AUC

@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # The method x hand comparison on one GPU:
 #   compare.sh <minutes> "<hand> ..." ["<clip> ..."] ["<method> ..."]
-# <minutes> is the wall budget of the whole call's training, counted from the start of the kernel builds
-# (as solve.sh counts it). Builds each hand's MuJoCo Warp kernels once (timed into $OUT/build.txt), so the
-# side-by-side runs load them instead of each compiling its own, then trains every (hand, clip, method)
-# with train.sh for what is left. Then: python -m src.eval.heatmap <results folder>.
+# <minutes> is each run's wall budget counted from the start of the kernel builds (as solve.sh counts
+# it); the runs' own setup and final evaluation come on top. Builds each hand's MuJoCo Warp kernels once
+# (timed into $OUT/build.txt), so the side-by-side runs load them instead of each compiling its own, then
+# trains every (hand, clip, method) with train.sh for what is left. Then: python -m src.eval.heatmap <folder>.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
+usage="usage: compare.sh <minutes> \"<hand> ...\" [\"<clip> ...\"] [\"<method> ...\"]"
+[[ $# -ge 2 && ${1:-} =~ ^[0-9]+([.][0-9]+)?$ && -n ${2// /} ]] || { echo "$usage" >&2; exit 2; }
 minutes=$1; hands=$2; clips=${3:-"lidbox-0-100 lidbox-0-300"}
 methods=${4:-"ours task_aux objdex maniptrans kinematic"}
-out=${OUT:-outputs/device}; mkdir -p "$out"
+out=${OUT:-outputs/device}; mkdir -p "$out"; : > "$out/build.txt"
 SECONDS=0
 for h in $hands; do
   start=$SECONDS
@@ -17,7 +19,7 @@ for h in $hands; do
     paths.cache=outputs/devcache > /tmp/build-$h.log 2>&1 || { tail -20 /tmp/build-$h.log; exit 1; }
   echo "kernel build and scene ($h): $((SECONDS - start)) s" | tee -a "$out/build.txt"
 done
-train_min=$(python -c "print(round(max(0.5, $minutes - $SECONDS / 60), 2))")
+train_min=$(python -c "print(round(max(0.5, $minutes - $SECONDS / 60), 2))") || exit 1
 echo "training budget per run: $train_min min" | tee -a "$out/build.txt"
 specs=()
 for h in $hands; do for c in $clips; do for m in $methods; do specs+=("$m:$c:$h"); done; done; done

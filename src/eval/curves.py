@@ -94,7 +94,9 @@ def draw(runs: dict[str, list[dict]], out: Path, startup_s: float = 0.0) -> Path
     "curves", "learning curves (task reward, ADD-AUC vs wall time) of the runs under a folder", "eval.sweep_dir"
 )
 def main(cfg: DictConfig) -> Path:
-    root = Path(cfg.eval.sweep_dir) if cfg.eval.sweep_dir else Path(cfg.paths.outputs)
+    if OmegaConf.is_list(cfg.eval.sweep_dir):
+        raise StageError("eval.sweep_dir: curves reads one folder; a list of folders is for the heatmap")
+    root = Path(str(cfg.eval.sweep_dir)) if cfg.eval.sweep_dir else Path(cfg.paths.outputs)
     runs = load_runs(root)
     if not runs:
         raise StageError(f"{root}: no run with a log.csv below it")

@@ -1,8 +1,9 @@
-"""Entry `python -m src.eval.heatmap [dir]`: every eval artifact under `dir` (default: outputs/; a list
-`eval.sweep_dir=[a,b]` joins several results folders) summarised
-as the hand x clip ADD-AUC heatmap (one panel per method), a grouped bar chart of methods per clip, and the
-same numbers as Markdown and CSV tables (mean and std over seeds). Cells without a run say so.
-The last line printed is the heatmap PNG.
+"""Entry `python -m src.eval.heatmap [dir]`: every eval artifact under `dir` (default: outputs/), or under
+each folder of `eval.sweep_dir=[a,b]`, summarised as the hand x clip ADD-AUC heatmap (one panel per
+method), a grouped bar chart of methods per clip, and the same numbers as Markdown and CSV tables (mean
+and std over seeds, and the minutes of training behind them). Cells without a run say so. A run trained
+with a `run.tag` counts as its own method, `<method><tag>` (e.g. `ours-pace_true`), so variants stay
+apart instead of passing for extra seeds. The last line printed is the heatmap PNG.
 """
 
 from __future__ import annotations
@@ -28,7 +29,8 @@ GRID = ("methods", "hands", "clips")  # the keys of eval.grid
 
 
 def collect(root: Path) -> list[dict]:
-    """One record per run directory: method, hand, clip, seed and the ADD-AUC of its preferred eval."""
+    """One record per run directory: method (with its run.tag), hand, clip, seed and the ADD-AUC of its
+    preferred eval."""
     per_run: dict[str, dict] = {}
     for path in sorted(root.rglob("*-eval.npz")):
         try:
@@ -38,10 +40,11 @@ def collect(root: Path) -> list[dict]:
             continue
         m = art.meta
         rank = PREFERENCE.index(path.stem[:-5]) if path.stem[:-5] in PREFERENCE else len(PREFERENCE)
-        key = m.get("run_dir") or str(path.parent.parent)
+        key = str(path.parent.parent.resolve())  # evaluate writes into <run dir>/eval/
+        tag = art.provenance.config.get("run", {}).get("run", {}).get("tag") or ""
         if key not in per_run or rank < per_run[key]["rank"]:
             per_run[key] = {
-                "method": m["method"],
+                "method": f"{m['method']}{tag}",
                 "hand": m["hand"],
                 "clip": m["clip"],
                 "seed": m["seed"],
@@ -55,15 +58,15 @@ def collect(root: Path) -> list[dict]:
 
 
 def check_unique(records: list[dict]) -> None:
-    """Two runs of one (method, hand, clip, seed) would count as two seeds: refuse, naming both."""
+    """Two runs of one (method, tag, hand, clip, seed) would count as two seeds: refuse, naming both."""
     seen: dict[tuple, str] = {}
     for r in records:
         key = (r["method"], r["hand"], r["clip"], r["seed"])
         if key in seen:
             raise StageError(
-                f"{seen[key]} and {r['path']} are both {' '.join(map(str, key[:3]))} seed {key[3]}: runs of other"
-                " settings (run.tag) or a folder given twice would count as two seeds; pass folders that hold"
-                " one run per seed"
+                f"{seen[key]} and {r['path']} are both {' '.join(map(str, key[:3]))} seed {key[3]} and would count"
+                " as two seeds: a folder given twice, or two copies of one run; pass each run once (runs of"
+                " other settings need their own run.tag)"
             )
         seen[key] = r["path"]
 
@@ -73,31 +76,31 @@ def summarise(
 ) -> tuple[list[str], list[str], list[str], dict]:
     """Sorted methods, hands, clips and {(method, hand, clip): (mean, std, n_seeds, train_minutes)}.
 
-    train_minutes is the mean wall time of training behind the evaluated checkpoints (None where no run
-    recorded it, e.g. `kinematic`, which does not train).
+    train_minutes is the mean wall time of training behind the evaluated checkpoints (None unless every
+    run recorded it; `kinematic` does not train).
 
     `expected` {"methods"|"hands"|"clips": names} adds rows and columns that no run filled (shown as not run).
     """
     groups: dict[tuple, list[float]] = defaultdict(list)
-    walls: dict[tuple, list[float]] = defaultdict(list)
+    walls: dict[tuple, list[float | None]] = defaultdict(list)
     for r in records:
         key = (r["method"], r["hand"], r["clip"])
         groups[key].append(r["add_auc"])
-        if r.get("train_wall_s") is not None:
-            walls[key].append(r["train_wall_s"] / 60)
+        walls[key].append(None if r.get("train_wall_s") is None else r["train_wall_s"] / 60)
     expected = expected or {}
     found = [{k[i] for k in groups} | set(expected.get(name) or ()) for i, name in enumerate(GRID)]
     order = ["ours", "task_aux", "objdex", "maniptrans", "kinematic"]
-    methods = sorted(found[0], key=lambda m: (order.index(m) if m in order else 99, m))
+    base = [lambda m, o=o: m == o or m.startswith(o + "-") for o in order]  # a method or one of its variants
+    methods = sorted(found[0], key=lambda m: (next((i for i, b in enumerate(base) if b(m)), 99), m))
     hands, clips = sorted(found[1]), sorted(found[2])
     cells = {
-        k: (float(np.mean(v)), float(np.std(v)), len(v), float(np.mean(walls[k])) if walls[k] else None)
+        k: (float(np.mean(v)), float(np.std(v)), len(v), None if None in walls[k] else float(np.mean(walls[k])))
         for k, v in groups.items()
     }
     return methods, hands, clips, cells
 
 
-def cell_text(v: tuple) -> str:
+def cell_text(v: tuple[float, float, int, float | None]) -> str:
     """`0.849 +- 0.000 (n=1, 5.7 min)`: the minutes only where the runs recorded their training time."""
     minutes = "" if v[3] is None else f", {v[3]:.1f} min"
     return f"{v[0]:.3f} +- {v[1]:.3f} (n={v[2]}{minutes})"
@@ -176,6 +179,7 @@ def draw(out: Path, methods, hands, clips, cells) -> Path:
 
 
 def heatmap(roots: list[Path], out: Path, expected: dict[str, list[str]] | None = None) -> Path:
+    """The eval artifacts under `roots` -> tables and figures in `out`; returns the heatmap PNG."""
     records = [r for root in roots for r in collect(root)]
     if not records:
         where = ", ".join(map(str, roots))
@@ -198,12 +202,18 @@ def heatmap(roots: list[Path], out: Path, expected: dict[str, list[str]] | None 
 
 @stage_main("heatmap", "collect eval results and draw the hand x clip ADD-AUC heatmap and tables", "eval.sweep_dir")
 def main(cfg: DictConfig) -> Path:
-    dirs = cfg.eval.sweep_dir
-    roots = [Path(d) for d in ([dirs] if isinstance(dirs, str) else dirs)] if dirs else [Path(cfg.paths.outputs)]
+    dirs, option = cfg.eval.sweep_dir, "eval.sweep_dir"
+    if dirs is None:
+        dirs, option = [cfg.paths.outputs], "paths.outputs"
+    roots = [Path(str(d)) for d in (dirs if OmegaConf.is_list(dirs) else [dirs])]
+    if not roots:
+        raise StageError("eval.sweep_dir: an empty list; expected a folder or a list of folders")
     for root in roots:
         if not root.is_dir():
-            raise StageError(f"eval.sweep_dir: {root} is not a folder")
-    out = Path(cfg.eval.figures_dir) if cfg.eval.get("figures_dir") else roots[0] / "figures"
+            raise StageError(f"{option}: {root} is not a folder")
+    # several folders: their joined figures belong to none of them
+    default = roots[0] / "figures" if len(roots) == 1 else Path(cfg.paths.outputs) / "figures"
+    out = Path(cfg.eval.figures_dir) if cfg.eval.get("figures_dir") else default
     grid = OmegaConf.to_container(cfg.eval.grid, resolve=True) if cfg.eval.get("grid") else None
     if grid and set(grid) - set(GRID):
         raise StageError(f"eval.grid: unknown keys {sorted(set(grid) - set(GRID))}; expected some of {list(GRID)}")

@@ -301,6 +301,7 @@ eval:
   thresholds: 101
   target: null
   sweep_dir: null
+  figures_dir: null
   grid: null
   solve_marks:
   - 2
@@ -320,7 +321,7 @@ seed: 0
 dry_run: false
 device: auto
 paths:
-  outputs: outputs
+  outputs: /tmp/cpuk
   cache: outputs/devcache
 data:
   format: auto
@@ -443,5 +444,5 @@ contact:
   gamma: 0.01
   max_points: 50
 run:
-  tag: -cpu
-  dir: outputs/runs/default/inspire/lidbox-0-300/kinematic/seed0-cpu
+  tag: ''
+  dir: /tmp/cpuk/runs/default/inspire/lidbox-0-300/kinematic/seed0

@@ -407,6 +407,7 @@ eval:
   thresholds: 101
   target: null
   sweep_dir: null
+  figures_dir: null
   grid: null
   solve_marks:
   - 2
@@ -426,7 +427,7 @@ seed: 0
 dry_run: false
 device: auto
 paths:
-  outputs: outputs
+  outputs: /tmp/cpuk
   cache: outputs/devcache
 data:
   format: auto
@@ -549,5 +550,5 @@ contact:
   gamma: 0.01
   max_points: 50
 run:
-  tag: -cpu
-  dir: outputs/runs/default/schunk/lidbox-0-100/kinematic/seed0-cpu
+  tag: ''
+  dir: /tmp/cpuk/runs/default/schunk/lidbox-0-100/kinematic/seed0
