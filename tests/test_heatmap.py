@@ -76,6 +76,9 @@ def test_heatmap_grid_lists_cells_no_run_filled(tmp_path):
     md = (tmp_path / "figures" / "results.md").read_text()
     assert "| ours | allegro | 0.600 +- 0.000 (n=1) |" in md
     assert "| objdex | schunk | not run |" in md and "| ours | schunk | not run |" in md
+    default = run_module("src.eval.heatmap", f"paths.outputs={tmp_path}")  # no folder given: paths.outputs
+    assert default.returncode == 0, default.stderr
+    assert last_line(default.stdout) == str(tmp_path / "figures" / "heatmap.png")
     bad = run_module("src.eval.heatmap", str(tmp_path), "eval.grid={hand:[allegro]}")
     assert bad.returncode != 0 and "eval.grid" in bad.stderr
 
@@ -92,8 +95,12 @@ def test_heatmap_joins_several_results_folders(tmp_path):
     assert "| ours | allegro | 0.800 +- 0.000 (n=1) |" in md
     assert "| kinematic | schunk | 0.400 +- 0.000 (n=1) |" in md
     assert "| ours | schunk | not run |" in md
-    twice = run_module("src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'gpu'}]")
-    assert twice.returncode != 0 and "ours allegro lidbox-0-100 seed 0" in twice.stderr
+    twice = run_module(
+        "src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'gpu'}]", f"eval.figures_dir={figures}"
+    )
+    assert twice.returncode == 0, twice.stderr
+    assert "left out" in twice.stderr and "ours allegro lidbox-0-100 seed 0 again" in twice.stderr
+    assert "| ours | allegro | 0.800 +- 0.000 (n=1) |" in (figures / "results.md").read_text()  # counted once
     missing = run_module("src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'nope'}]")
     assert missing.returncode != 0 and "eval.sweep_dir" in missing.stderr and "nope" in missing.stderr
 

@@ -3,7 +3,8 @@ each folder of `eval.sweep_dir=[a,b]`, summarised as the hand x clip ADD-AUC hea
 method), a grouped bar chart of methods per clip, and the same numbers as Markdown and CSV tables (mean
 and std over seeds, and the minutes of training behind them). Cells without a run say so. A run trained
 with a `run.tag` counts as its own method, `<method><tag>` (e.g. `ours-pace_true`), so variants stay
-apart instead of passing for extra seeds. The last line printed is the heatmap PNG.
+apart instead of passing for extra seeds; one run found twice counts once. The last line printed is the
+heatmap PNG.
 """
 
 from __future__ import annotations
@@ -57,18 +58,25 @@ def collect(root: Path) -> list[dict]:
     return list(per_run.values())
 
 
-def check_unique(records: list[dict]) -> None:
-    """Two runs of one (method, tag, hand, clip, seed) would count as two seeds: refuse, naming both."""
+def once_per_seed(records: list[dict]) -> list[dict]:
+    """The records with one run per (method, tag, hand, clip, seed): a second one (a folder given twice, a
+    copied run) would pass for another seed, so it is left out with a warning naming both."""
     seen: dict[tuple, str] = {}
+    kept = []
     for r in records:
         key = (r["method"], r["hand"], r["clip"], r["seed"])
         if key in seen:
-            raise StageError(
-                f"{seen[key]} and {r['path']} are both {' '.join(map(str, key[:3]))} seed {key[3]} and would count"
-                " as two seeds: a folder given twice, or two copies of one run; pass each run once (runs of"
-                " other settings need their own run.tag)"
+            log.warning(
+                "left out %s: %s seed %s again, as in %s (a copy? runs of other settings need their own run.tag)",
+                r["path"],
+                " ".join(map(str, key[:3])),
+                key[3],
+                seen[key],
             )
+            continue
         seen[key] = r["path"]
+        kept.append(r)
+    return kept
 
 
 def summarise(
@@ -184,7 +192,7 @@ def heatmap(roots: list[Path], out: Path, expected: dict[str, list[str]] | None 
     if not records:
         where = ", ".join(map(str, roots))
         raise StageError(f"{where}: no eval artifacts found (*-eval.npz); run python -m src.eval.evaluate first")
-    check_unique(records)
+    records = once_per_seed(records)
     out.mkdir(parents=True, exist_ok=True)
     methods, hands, clips, cells = summarise(records, expected)
     md, cs = write_tables(out, methods, hands, clips, cells)
@@ -204,8 +212,8 @@ def heatmap(roots: list[Path], out: Path, expected: dict[str, list[str]] | None 
 def main(cfg: DictConfig) -> Path:
     dirs, option = cfg.eval.sweep_dir, "eval.sweep_dir"
     if dirs is None:
-        dirs, option = [cfg.paths.outputs], "paths.outputs"
-    roots = [Path(str(d)) for d in (dirs if OmegaConf.is_list(dirs) else [dirs])]
+        dirs, option = cfg.paths.outputs, "paths.outputs"
+    roots = [Path(str(d)) for d in dirs] if OmegaConf.is_list(dirs) else [Path(str(dirs))]
     if not roots:
         raise StageError("eval.sweep_dir: an empty list; expected a folder or a list of folders")
     for root in roots:
