@@ -15,8 +15,7 @@ out=${OUT:-outputs/device}; mkdir -p "$out"; : > "$out/build.txt"
 SECONDS=0
 for h in $hands; do
   start=$SECONDS
-  python -m src.sim.bench hand=$h clip=${clips%% *} sim=warp num_envs=64 steps=5 bench.warmup=1 \
-    paths.cache=outputs/devcache > /tmp/build-$h.log 2>&1 || { tail -20 /tmp/build-$h.log; exit 1; }
+  bash scripts/device/build.sh $h ${clips%% *} || exit 1
   echo "kernel build and scene ($h): $((SECONDS - start)) s" | tee -a "$out/build.txt"
 done
 train_min=$(python -c "print(round(max(0.5, $minutes - $SECONDS / 60), 2))") || exit 1

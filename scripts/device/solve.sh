@@ -12,8 +12,7 @@ cd "$(dirname "$0")/../.."
 clips=$1; minutes=${2:-8}; methods=${3:-"ours task_aux objdex"}; hand=${4:-allegro}
 out=${OUT:-outputs/device}; mkdir -p "$out"
 SECONDS=0
-python -m src.sim.bench hand=$hand clip=${clips%% *} sim=warp num_envs=64 steps=5 bench.warmup=1 \
-  paths.cache=outputs/devcache > /tmp/compile.log 2>&1 || { tail -20 /tmp/compile.log; exit 1; }
+bash scripts/device/build.sh $hand ${clips%% *} /tmp/compile.log || exit 1
 compile_s=$SECONDS
 echo "kernel build and scene ($hand, ${clips%% *}, first build on this machine): ${compile_s} s" | tee "$out/solve.txt"
 specs=()

@@ -52,7 +52,6 @@ def collect(root: Path) -> list[dict]:
                 "add_auc": float(art["add_auc"].mean()),
                 "rank": rank,
                 "path": str(path),
-                "iteration": m.get("iteration"),
                 "train_wall_s": m.get("train_wall_s"),
             }
     return list(per_run.values())
@@ -89,22 +88,21 @@ def summarise(
 
     `expected` {"methods"|"hands"|"clips": names} adds rows and columns that no run filled (shown as not run).
     """
-    groups: dict[tuple, list[float]] = defaultdict(list)
-    walls: dict[tuple, list[float | None]] = defaultdict(list)
+    groups: dict[tuple, list[tuple[float, float | None]]] = defaultdict(list)  # (ADD-AUC, training minutes)
     for r in records:
-        key = (r["method"], r["hand"], r["clip"])
-        groups[key].append(r["add_auc"])
-        walls[key].append(None if r.get("train_wall_s") is None else r["train_wall_s"] / 60)
+        wall = r.get("train_wall_s")
+        groups[(r["method"], r["hand"], r["clip"])].append((r["add_auc"], None if wall is None else wall / 60))
     expected = expected or {}
     found = [{k[i] for k in groups} | set(expected.get(name) or ()) for i, name in enumerate(GRID)]
     order = ["ours", "task_aux", "objdex", "maniptrans", "kinematic"]
-    base = [lambda m, o=o: m == o or m.startswith(o + "-") for o in order]  # a method or one of its variants
-    methods = sorted(found[0], key=lambda m: (next((i for i, b in enumerate(base) if b(m)), 99), m))
+    rank = {m: i for i, m in enumerate(order)}
+    methods = sorted(found[0], key=lambda m: (rank.get(m.split("-", 1)[0], 99), m))  # variants after their method
     hands, clips = sorted(found[1]), sorted(found[2])
-    cells = {
-        k: (float(np.mean(v)), float(np.std(v)), len(v), None if None in walls[k] else float(np.mean(walls[k])))
-        for k, v in groups.items()
-    }
+    cells = {}
+    for k, runs in groups.items():
+        aucs, minutes = zip(*runs, strict=True)
+        mean_minutes = None if None in minutes else float(np.mean(minutes))
+        cells[k] = (float(np.mean(aucs)), float(np.std(aucs)), len(aucs), mean_minutes)
     return methods, hands, clips, cells
 
 
