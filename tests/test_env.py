@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import pytest
 import torch
 from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget, write_box_object
@@ -11,7 +12,7 @@ from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget,
 from src import artifacts
 from src.rl.actions import ActionMap
 from src.rl.curriculum import Gains
-from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig, compile_scene
+from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig, compile_scene, set_default_pose
 from src.rl.task import TaskData
 from src.sim.backends import make_backend
 from src.sim.handmodel import load_hand
@@ -35,16 +36,38 @@ def world(tmp_path_factory):
     return {"cfg": cfg, "hand": hand, "obj": obj, "model": model, "layout": layout, "tmp": tmp}
 
 
-def make_env(world, B=8, backend="cpu", **traj):
+def load_clip(world, **traj):
+    """The fixture demo (with the trajectory options `traj`) and the hands' rest retarget, loaded."""
     tmp, hand, model = world["tmp"], world["hand"], world["model"]
     name = "-".join(f"{k}{v}" for k, v in sorted(traj.items())) or "default"
     demo = artifacts.load(demo_artifact(tmp / f"demo-{name}.npz", world["obj"].parent, T, **traj), "demo")
     ret = artifacts.load(rest_retarget(tmp / "ret.npz", hand, model, T), "retarget")
-    con = artifacts.load(empty_contacts(tmp / "con.npz", hand, T), "contacts")
+    return demo, ret
+
+
+def make_env(world, B=8, backend="cpu", model=None, **traj):
+    hand, model = world["hand"], model or world["model"]
+    demo, ret = load_clip(world, **traj)
+    con = artifacts.load(empty_contacts(world["tmp"] / "con.npz", hand, T), "contacts")
     be = make_backend(model, B, backend, substeps=2)
     task = TaskData.from_artifacts(demo, ret, con, hand, 1 / 60, be.device)
     actions = ActionMap.build(hand, task.q_ref_act, "hybrid", 0.1, 1.0, (0.2, 0.5))
     return BimanualEnv(be, world["layout"], hand, task, actions, RewardConfig(WEIGHTS), TerminationConfig())
+
+
+def test_default_pose_is_the_first_frame(world):
+    # MuJoCo Warp's graph capture steps once from qpos0 before any reset: it must be a pose without a pile of
+    # contacts (at zero joint angles the hands sit in the floor), and the episodes' frame-0 state
+    model, layout = compile_scene(world["hand"], world["obj"], world["cfg"].sim)
+    d = mujoco.MjData(model)
+    mujoco.mj_forward(model, d)
+    zero_pose_contacts = d.ncon
+    set_default_pose(model, layout, *load_clip(world))
+    env = make_env(world, B=2, model=model)
+    assert torch.allclose(env._init_qpos[0].cpu().double(), torch.as_tensor(model.qpos0), atol=1e-6)
+    mujoco.mj_resetData(model, d)
+    mujoco.mj_forward(model, d)
+    assert d.ncon < min(zero_pose_contacts, 64)
 
 
 def gains(B, kp):

@@ -9,6 +9,11 @@ cd "$(dirname "$0")/../.."
 minutes=$1; shift
 out=${OUT:-outputs/device}; mkdir -p "$out"
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
+# each (hand, clip)'s stage artifacts once, before the runs: a stale outputs/devcache would otherwise be
+# rebuilt by every run of that pair at once (retargeting the long clip took 41 s per run on an H100)
+for pair in $(for spec in "$@"; do IFS=: read -r _ clip hand _ <<< "$spec"; echo "${hand:-allegro}:$clip"; done | sort -u); do
+  python -m src.contact hand=${pair%%:*} clip=${pair#*:} paths.cache=outputs/devcache 2>&1 | tail -n 1 | sed "s/^/[prepare $pair] /" >> "$out/train.log"
+done
 pids=()
 for spec in "$@"; do
   IFS=: read -r method clip hand extra <<< "$spec"

@@ -85,9 +85,11 @@ def replay(
     """Physics replay of q_kin (T, 2, J) with the object pinned at obj (T, 8) -> joints (T, 2, J), seconds."""
     t0 = time.perf_counter()
     T = q_kin.shape[0]
+    states = initial_qpos(model, layout, q_kin, obj)  # (T, nq)
+    model.qpos0[:] = states[0]  # MuJoCo Warp's graph capture steps once from qpos0: a real pose, not a pile-up
     b = make_backend(model, T, settings.backend, substeps=1)
     L = layout.to(b.device)
-    qpos0 = torch.as_tensor(initial_qpos(model, layout, q_kin, obj), dtype=b.qpos.dtype, device=b.device)
+    qpos0 = torch.as_tensor(states, dtype=b.qpos.dtype, device=b.device)
     b.reset(torch.ones(T, dtype=torch.bool, device=b.device), qpos0, torch.zeros_like(b.qvel))
     act = np.stack([q_kin[:, i, sm.actuated_idx] for i, sm in enumerate(hand.sides)], axis=1)  # (T, 2, A)
     targets = torch.as_tensor(act.reshape(T, -1), dtype=b.ctrl.dtype, device=b.device)

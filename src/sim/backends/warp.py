@@ -32,6 +32,13 @@ BUFFER_OVERFLOWS = int(
 )
 
 
+def default_njmax(model: mujoco.MjModel, nconmax: int) -> int:
+    """Constraint rows per world that fit `nconmax` contacts: 4 per contact (pyramidal cone, condim 3), 2 per
+    DoF (limits, friction loss) and 6 per equality (the controller welds). A fixed 256 overflowed in the
+    retarget replay of two Allegro hands, and an overflowed world drops rows silently."""
+    return 4 * nconmax + 2 * model.nv + 6 * model.neq
+
+
 class WarpBackend(SimBackend):
     def __init__(
         self,
@@ -40,10 +47,11 @@ class WarpBackend(SimBackend):
         substeps: int = 1,
         device: str | None = None,
         nconmax: int = 64,
-        njmax: int = 256,
+        njmax: int | None = None,
         graph: bool | None = None,
         compile_workers: int | str = "auto",
     ):
+        njmax = njmax or default_njmax(model, nconmax)
         fns = self.setup(model, num_worlds, substeps, device, nconmax, njmax)
         workers = resolve_workers(compile_workers, self._wdev)
         self.compile_stats: dict[str, float] = {}
