@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-import mujoco
 import pytest
 import torch
 from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget, write_box_object
@@ -12,7 +11,7 @@ from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget,
 from src import artifacts
 from src.rl.actions import ActionMap
 from src.rl.curriculum import Gains
-from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig, compile_scene, set_default_pose
+from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig, compile_scene, first_frame_qpos
 from src.rl.task import TaskData
 from src.sim.backends import make_backend
 from src.sim.handmodel import load_hand
@@ -55,19 +54,19 @@ def make_env(world, B=8, backend="cpu", model=None, **traj):
     return BimanualEnv(be, world["layout"], hand, task, actions, RewardConfig(WEIGHTS), TerminationConfig())
 
 
-def test_default_pose_is_the_first_frame(world):
-    # MuJoCo Warp's graph capture steps once from qpos0 before any reset: it must be a pose without a pile of
-    # contacts (at zero joint angles the hands sit in the floor), and the episodes' frame-0 state
-    model, layout = compile_scene(world["hand"], world["obj"], world["cfg"].sim)
-    d = mujoco.MjData(model)
-    mujoco.mj_forward(model, d)
-    zero_pose_contacts = d.ncon
-    set_default_pose(model, layout, *load_clip(world))
-    env = make_env(world, B=2, model=model)
-    assert torch.allclose(env._init_qpos[0].cpu().double(), torch.as_tensor(model.qpos0), atol=1e-6)
-    mujoco.mj_resetData(model, d)
-    mujoco.mj_forward(model, d)
-    assert d.ncon < min(zero_pose_contacts, 64)
+def test_warp_worlds_wait_in_the_first_frame(world):
+    # MuJoCo Warp's graph capture steps every world once before any reset: from `qpos_init`, the first frame of
+    # the episodes, not from the zero pose, where the hands sit in the floor
+    model, layout = world["model"], world["layout"]
+    q0 = first_frame_qpos(model, layout, *load_clip(world))  # (nq,)
+    ref = model.qpos0.copy()
+    env = make_env(world, B=2)
+    assert torch.allclose(env._init_qpos[0].cpu().double(), torch.as_tensor(q0), atol=1e-6)
+    b = make_backend(model, 2, "warp", qpos_init=q0)
+    assert torch.allclose(b.qpos.cpu().double(), torch.as_tensor(q0).expand(2, -1), atol=1e-5)
+    b.step()
+    assert not b.unstable().any()
+    assert (model.qpos0 == ref).all()  # hinge and slide joints measure from qpos0: it must stay as compiled
 
 
 def gains(B, kp):

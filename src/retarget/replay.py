@@ -86,8 +86,7 @@ def replay(
     t0 = time.perf_counter()
     T = q_kin.shape[0]
     states = initial_qpos(model, layout, q_kin, obj)  # (T, nq)
-    model.qpos0[:] = states[0]  # MuJoCo Warp's graph capture steps once from qpos0: a real pose, not a pile-up
-    b = make_backend(model, T, settings.backend, substeps=1)
+    b = make_backend(model, T, settings.backend, substeps=1, qpos_init=states[0])
     L = layout.to(b.device)
     qpos0 = torch.as_tensor(states, dtype=b.qpos.dtype, device=b.device)
     b.reset(torch.ones(T, dtype=torch.bool, device=b.device), qpos0, torch.zeros_like(b.qvel))

@@ -301,17 +301,12 @@ def compile_scene(
     return model, SceneLayout.from_model(model, hand)
 
 
-def set_default_pose(model: mujoco.MjModel, layout: SceneLayout, demo, retarget) -> None:
-    """Make the demonstration's first frame the scene's default pose (`model.qpos0`).
-
-    Episodes start from poses set explicitly, but MuJoCo Warp's graph capture steps every world once from
-    the default pose before any reset. At zero joint angles the hands sit in the floor and the object (68
-    contacts against a pool of 64 per world), which printed overflow warnings at every start on the GPU.
-    """
+def first_frame_qpos(model: mujoco.MjModel, layout: SceneLayout, demo, retarget) -> np.ndarray:
+    """(nq,) the demonstration's first frame: the replayed hands and the object."""
     from src.retarget.replay import initial_qpos, object_states
 
     q_hands = np.stack([np.asarray(retarget[f"{s}/qpos"][:1]) for s in SIDES], axis=1)  # (1, 2, J)
-    model.qpos0[:] = initial_qpos(model, layout, q_hands, object_states(demo)[:1])[0]
+    return initial_qpos(model, layout, q_hands, object_states(demo)[:1])[0]
 
 
 def env_settings(cfg) -> dict:
@@ -341,7 +336,6 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
     hand = load_hand(cfg.hand)
     vc = e["virtual_controller"]
     model, layout = compile_scene(hand, object_xml(demo), cfg.sim, float(vc["torque_scale"]))
-    set_default_pose(model, layout, demo, retarget)
     backend_name = resolve_backend(cfg.sim.backend)
     dev = torch.device(device) if device is not None else resolve_device(cfg.device)
     options = {}
@@ -351,6 +345,7 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
         njmax = int(w["njmax"]) if w.get("njmax") else None  # None: sized from the model by the backend
         workers = w.get("compile_workers", "auto")
         options = {"device": str(dev), "nconmax": nconmax, "njmax": njmax, "compile_workers": workers}
+        options["qpos_init"] = first_frame_qpos(model, layout, demo, retarget)
     backend = make_backend(model, num_envs, backend_name, substeps=cfg.sim.substeps, **options)
     dt = cfg.sim.timestep * cfg.sim.substeps
     task = TaskData.from_artifacts(demo, retarget, contacts, hand, dt, backend.device, e["probe_points"])

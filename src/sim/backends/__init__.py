@@ -7,6 +7,7 @@ visible, else cpu). Both expose the same torch views and methods (see `base.SimB
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 import torch
 
 from src.sim.backends.base import SimBackend
@@ -27,9 +28,15 @@ def make_backend(
     backend: str = "auto",
     substeps: int = 1,
     device: str | None = None,
+    qpos_init: np.ndarray | None = None,
     **options,
 ) -> SimBackend:
-    """Create the backend for `model` with `num_worlds` worlds, stepping `substeps` physics steps per step()."""
+    """Create the backend for `model` with `num_worlds` worlds, stepping `substeps` physics steps per step().
+
+    `qpos_init` (nq,): a state to hold before the first reset. MuJoCo Warp steps every world once from it when
+    it captures its CUDA graph; the model's qpos0 (zero joint angles) can pile up more contacts than the pool
+    holds. (Don't write a pose into `model.qpos0` instead: hinge and slide joints measure from it.)
+    """
     name = resolve_backend(backend)
     if name == "cpu":
         from src.sim.backends.cpu import CpuBackend
@@ -37,7 +44,7 @@ def make_backend(
         return CpuBackend(model, num_worlds, substeps=substeps, **options)
     from src.sim.backends.warp import WarpBackend
 
-    return WarpBackend(model, num_worlds, substeps=substeps, device=device, **options)
+    return WarpBackend(model, num_worlds, substeps=substeps, device=device, qpos_init=qpos_init, **options)
 
 
 __all__ = ["SimBackend", "make_backend", "resolve_backend"]

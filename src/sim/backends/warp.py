@@ -50,6 +50,7 @@ class WarpBackend(SimBackend):
         njmax: int | None = None,
         graph: bool | None = None,
         compile_workers: int | str = "auto",
+        qpos_init: np.ndarray | None = None,
     ):
         njmax = njmax or default_njmax(model, nconmax)
         fns = self.setup(model, num_worlds, substeps, device, nconmax, njmax)
@@ -59,6 +60,9 @@ class WarpBackend(SimBackend):
             # the kernels do not depend on the number of worlds: the workers' copies need only one
             sizes = {"num_worlds": 1, "substeps": substeps, "nconmax": nconmax, "njmax": njmax}
             self.compile_stats = precompile(model, sizes, fns, self._wdev, workers)
+        if qpos_init is not None:  # the graph captures below step once from here (see make_backend)
+            q = torch.as_tensor(np.asarray(qpos_init), dtype=torch.float32, device=self.device)
+            wp.to_torch(self.d.qpos).copy_(q.expand(num_worlds, -1))
         with wp.ScopedDevice(self._wdev):
             mjw.forward(self.m, self.d)
         t = wp.to_torch
