@@ -24,7 +24,7 @@ collision:                # hand geoms always touch the object; these add more p
 warp:                     # MuJoCo Warp buffers per world: too small drops contacts or constraint rows (such a
                           # world is reset as unstable), too large costs speed; check `overflow` in the bench
   nconmax: 64             # contacts per world (a pool: one world may use more)
-  njmax: null             # constraint rows per world (hard limit); null: 4 nconmax + 2 nv (pyramidal cones
-                          # make 4 rows per contact; joint limits and couplings add the rest)
+  njmax: null             # constraint rows per world (hard limit); null: 4 nconmax + 2 nv + 6 neq (pyramidal
+                          # cones make 4 rows per contact, joint limits 2 per DoF, each weld 6)
   compile_workers: auto   # processes compiling the kernels before the first step (auto: one per core up to
                           # 16 on a GPU, 0 on the CPU); they only fill Warp's kernel cache
