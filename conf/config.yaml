@@ -117,7 +117,8 @@ retarget:             # src/retarget: kinematic retargeting of both hands, then 
   replay:
     steps: 60         # physics steps (1/120 s) with the object pinned at each frame's state
     backend: null     # null: sim.backend (warp on a GPU, else cpu)
-  tracking: true      # also measure free-space PD tracking of the kinematic trajectory (reported in meta)
+  tracking: true      # also measure free-space PD tracking of the kinematic trajectory (reported in meta;
+                      # always on the C MuJoCo twin: one world stepped frame by frame)
 
 contact:              # src/contact: demonstrated contacts assigned to robot collision links
   gamma: 0.01         # m, an object surface point within this of the human hand surface is in contact

@@ -44,8 +44,8 @@ def load_clip(world, **traj):
     return demo, ret
 
 
-def make_env(world, B=8, backend="cpu", model=None, **traj):
-    hand, model = world["hand"], model or world["model"]
+def make_env(world, B=8, backend="cpu", **traj):
+    hand, model = world["hand"], world["model"]
     demo, ret = load_clip(world, **traj)
     con = artifacts.load(empty_contacts(world["tmp"] / "con.npz", hand, T), "contacts")
     be = make_backend(model, B, backend, substeps=2)
@@ -54,18 +54,23 @@ def make_env(world, B=8, backend="cpu", model=None, **traj):
     return BimanualEnv(be, world["layout"], hand, task, actions, RewardConfig(WEIGHTS), TerminationConfig())
 
 
-def test_warp_worlds_wait_in_the_first_frame(world):
-    # MuJoCo Warp's graph capture steps every world once before any reset: from `qpos_init`, the first frame of
-    # the episodes, not from the zero pose, where the hands sit in the floor
+def test_warp_worlds_start_in_the_first_frame(world):
+    # MuJoCo Warp's graph capture steps every world once before any reset: from `qpos_init`, the episodes'
+    # first frame, not from the zero pose, where the hands sit in the floor. With a pool of 8 contacts per
+    # world that step overflows from the zero pose and not from the first frame.
     model, layout = world["model"], world["layout"]
     q0 = first_frame_qpos(model, layout, *load_clip(world))  # (nq,)
     ref = model.qpos0.copy()
     env = make_env(world, B=2)
     assert torch.allclose(env._init_qpos[0].cpu().double(), torch.as_tensor(q0), atol=1e-6)
-    b = make_backend(model, 2, "warp", qpos_init=q0)
+    small = {"nconmax": 8, "graph": False}  # no graph: the state is still the one given
+    b = make_backend(model, 2, "warp", qpos_init=q0, **small)
     assert torch.allclose(b.qpos.cpu().double(), torch.as_tensor(q0).expand(2, -1), atol=1e-5)
     b.step()
     assert not b.unstable().any()
+    zero = make_backend(model, 2, "warp", **small)
+    zero.step()
+    assert zero.unstable().all()
     assert (model.qpos0 == ref).all()  # hinge and slide joints measure from qpos0: it must stay as compiled
 
 

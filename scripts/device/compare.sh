@@ -2,9 +2,10 @@
 # The method x hand comparison on one GPU:
 #   compare.sh <minutes> "<hand> ..." ["<clip> ..."] ["<method> ..."]
 # <minutes> is each run's wall budget counted from the start of the kernel builds (as solve.sh counts
-# it); the runs' own setup and final evaluation come on top. Builds each hand's MuJoCo Warp kernels once,
-# the hands side by side (timed into $OUT/build.txt), so the side-by-side runs load them instead of each
-# compiling its own, then trains every (hand, clip, method) with train.sh for what is left. Then: python -m src.eval.heatmap <folder>.
+# it); the runs' own setup and final evaluation come on top. Builds each hand's MuJoCo Warp kernels once
+# and every (hand, clip)'s artifacts (timed into $OUT/build.txt), so the side-by-side runs load them
+# instead of each making its own, then trains every (hand, clip, method) with train.sh for what is left.
+# Then: python -m src.eval.heatmap <folder>.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 usage="usage: compare.sh <minutes> \"<hand> ...\" [\"<clip> ...\"] [\"<method> ...\"]"
@@ -13,14 +14,14 @@ minutes=$1; hands=$2; clips=${3:-"lidbox-0-100 lidbox-0-300"}
 methods=${4:-"ours task_aux objdex maniptrans kinematic"}
 out=${OUT:-outputs/device}; mkdir -p "$out"; : > "$out/build.txt"
 SECONDS=0
-# the hands build side by side: each build is bound by a few long modules, not by the cores
-pids=()
-for h in $hands; do
-  ( bash scripts/device/build.sh $h ${clips%% *} && echo "kernel build and scene ($h): $SECONDS s" | tee -a "$out/build.txt" ) &
-  pids+=($!)
+for h in $hands; do  # one after another, so the modules both hands use compile once
+  start=$SECONDS
+  bash scripts/device/build.sh $h ${clips%% *} || exit 1
+  echo "kernel build and scene ($h): $((SECONDS - start)) s" | tee -a "$out/build.txt"
 done
-for p in "${pids[@]}"; do wait "$p" || exit 1; done
-echo "all builds: $SECONDS s" | tee -a "$out/build.txt"
+pairs=(); for h in $hands; do for c in $clips; do pairs+=("$h:$c"); done; done
+bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/build.txt" || exit 1
+export ARTIFACTS_READY=1
 train_min=$(python -c "print(round(max(0.5, $minutes - $SECONDS / 60), 2))") || exit 1
 echo "training budget per run: $train_min min" | tee -a "$out/build.txt"
 specs=()

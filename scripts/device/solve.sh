@@ -20,6 +20,10 @@ for c in $clips; do for m in $methods; do
   overrides=""; [[ $m == *@* ]] && overrides=${m#*@}
   specs+=("${m%%@*}:$c:$hand:${overrides//@/ }")
 done; done
+pairs=(); for c in $clips; do pairs+=("$hand:$c"); done
+bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/solve.txt" || exit 1
+export ARTIFACTS_READY=1
+compile_s=$SECONDS  # the startup the curves count: kernel build and artifacts
 train_min=$(python -c "print(round(max(0.5, $minutes - $compile_s / 60), 2))")
 echo "training budget per run: $train_min min" | tee -a "$out/solve.txt"
 EXTRA="${EXTRA:-rl.eval_every=10}" bash scripts/device/train.sh "$train_min" "${specs[@]}"

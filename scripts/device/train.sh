@@ -9,11 +9,11 @@ cd "$(dirname "$0")/../.."
 minutes=$1; shift
 out=${OUT:-outputs/device}; mkdir -p "$out"
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
-# each (hand, clip)'s stage artifacts once, before the runs: a stale outputs/devcache would otherwise be
-# rebuilt by every run of that pair at once (retargeting the long clip took 41 s per run on an H100)
-for pair in $(for spec in "$@"; do IFS=: read -r _ clip hand _ <<< "$spec"; echo "${hand:-allegro}:$clip"; done | sort -u); do
-  python -m src.contact hand=${pair%%:*} clip=${pair#*:} paths.cache=outputs/devcache 2>&1 | tail -n 1 | sed "s/^/[prepare $pair] /" >> "$out/train.log"
-done
+# each (hand, clip)'s stage artifacts once, before the runs (solve.sh and compare.sh do this inside their
+# timed budget and set ARTIFACTS_READY)
+pairs=(); for spec in "$@"; do IFS=: read -r _ clip hand _ <<< "$spec"; pairs+=("${hand:-allegro}:$clip"); done
+[[ -n ${ARTIFACTS_READY:-} ]] || bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/train.log" || exit 1
+stamp=$(mktemp); trap 'rm -f "$stamp"' EXIT  # this call's runs are those written after it
 pids=()
 for spec in "$@"; do
   IFS=: read -r method clip hand extra <<< "$spec"
@@ -31,12 +31,13 @@ for spec in "$@"; do
 done
 # pack the CSV logs into $OUT every 20 s (one file, however many runs), so a call cut short still
 # brings its curves back
-logs() { tar czf "$out/logs.tmp" outputs/runs/*/*/*/*/seed*/log.csv 2>/dev/null && mv "$out/logs.tmp" "$out/logs.tar.gz"; }
+mine() { find outputs/runs -path "*/seed*" -name "$1" -newer "$stamp" 2>/dev/null; }  # this call's runs' files
+logs() { mine log.csv | tar czf "$out/logs.tmp" -T - 2>/dev/null && mv "$out/logs.tmp" "$out/logs.tar.gz"; }
 ( while true; do sleep 20; logs; done ) & copier=$!
 for p in "${pids[@]}"; do wait "$p"; done
 kill $copier 2>/dev/null
 logs
 # one archive (the device returns at most 8 files): configs and eval artifacts; no checkpoints
-tar czf "$out/runs.tar.gz" --exclude='*.pt' outputs/runs
-for f in outputs/runs/*/*/*/*/seed*/eval/*-eval.csv; do echo "$f: $(tail -n +2 "$f" | cut -d, -f2 | paste -sd' ')"; done
+mine config.yaml | xargs -r -n1 dirname | tar czf "$out/runs.tar.gz" --exclude='*.pt' --exclude=policy.npz -T -
+for f in $(mine '*-eval.csv'); do echo "$f: $(tail -n +2 "$f" | cut -d, -f2 | paste -sd' ')"; done
 grep -h "add_auc=" "$out/train.log"

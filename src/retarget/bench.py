@@ -23,6 +23,7 @@ from src.retarget.kinematic import TIP_NAMES, RetargetSettings, SideProblem, ret
 from src.retarget.pipeline import _plain, demo_path, object_xml, resolve_device, torch_threads
 from src.sim.backends import resolve_backend
 from src.sim.handmodel import REPO, HandModel, load_hand
+from src.sim.layout import object_states
 
 BENCH_KEYS = ("repeats", "replay", "dex")
 
@@ -154,8 +155,8 @@ def main(argv: list[str] | None = None) -> None:
         rs = R.ReplaySettings.from_cfg(_plain(cfg.retarget.get("replay")), str(cfg.sim.backend))
         model, layout = R.compile_with_layout(hand, object_xml(demo), cfg.sim)
         q_kin = np.stack([ours_q[s] for s in SIDES], axis=1)
-        R.replay(hand, model, layout, q_kin[:2], R.object_states(demo)[:2], rs)  # warm-up (Warp compiles)
-        _, t_rep = R.replay(hand, model, layout, q_kin, R.object_states(demo), rs)
+        R.replay(hand, model, layout, q_kin[:2], object_states(demo)[:2], rs)  # warm-up (Warp compiles)
+        _, t_rep = R.replay(hand, model, layout, q_kin, object_states(demo), rs)
         print(f"replay ({T} worlds x {rs.steps} steps, {resolve_backend(rs.backend)}): {t_rep:.2f} s")
     torch.set_num_threads(cpu)
 

@@ -26,11 +26,12 @@ from src.retarget import replay as R
 from src.retarget.kinematic import RetargetSettings, SideProblem, retarget_side, tip_error_table
 from src.sim.backends import resolve_backend
 from src.sim.handmodel import HandModel, load_hand
+from src.sim.layout import initial_qpos, object_states
 
 log = logging.getLogger("retarget")
 # Settings that change where or how fast, not what: kept out of the provenance key.
 NOT_KEYED_RETARGET = ("device", "threads", "demo")
-NOT_KEYED_SIM = ("name", "backend")
+NOT_KEYED_SIM = ("name", "backend", "warp")  # the replay sizes its own Warp buffers
 
 
 def _plain(node: Any) -> Any:
@@ -109,12 +110,12 @@ def build(cfg: DictConfig, hand: HandModel, demo: Artifact) -> tuple[dict[str, n
         }
     t_kin = time.perf_counter() - t0
     q_kin = np.stack([kin[side].qpos for side in SIDES], axis=1)  # (T, 2, J)
-    obj = R.object_states(demo)  # (T, 8)
+    obj = object_states(demo)  # (T, 8)
     model, layout = R.compile_with_layout(hand, object_xml(demo), cfg.sim)
     rs = R.ReplaySettings.from_cfg(_plain(cfg.retarget.get("replay")), str(cfg.sim.backend))
     q_rep, t_rep = R.replay(hand, model, layout, q_kin, obj, rs)
-    before = R.penetration(model, R.initial_qpos(model, layout, q_kin, obj))
-    after_states = R.initial_qpos(model, layout, q_rep, obj)
+    before = R.penetration(model, initial_qpos(model, layout, q_kin, obj))
+    after_states = initial_qpos(model, layout, q_rep, obj)
     after = R.penetration(model, after_states)
     frames = R.read_frames(hand, model, after_states)
     tracking, t_track = {}, 0.0

@@ -29,7 +29,7 @@ import torch
 
 from src.sim.backends import make_backend
 from src.sim.handmodel import HandModel
-from src.sim.layout import SceneLayout
+from src.sim.layout import SceneLayout, initial_qpos
 
 
 @dataclass(frozen=True)
@@ -57,21 +57,6 @@ def compile_with_layout(hand: HandModel, object_xml: Path | None, sim_cfg: Any) 
     from src.rl.env import compile_scene
 
     return compile_scene(hand, object_xml, sim_cfg)
-
-
-def object_states(demo: Any) -> np.ndarray:
-    """(T, 8) object pos, quat wxyz, hinge of a demo."""
-    return np.concatenate([demo["obj_pos"], demo["obj_quat"], demo["obj_hinge"][:, None]], axis=1).astype(np.float64)
-
-
-def initial_qpos(model: mujoco.MjModel, layout: SceneLayout, q_hands: np.ndarray, obj: np.ndarray | None) -> np.ndarray:
-    """(T, nq) states: hands at q_hands (T, 2, J), the object (if any) at obj (T, 8)."""
-    T = q_hands.shape[0]
-    qpos = np.tile(model.qpos0, (T, 1))
-    qpos[:, layout.qpos.numpy().ravel()] = q_hands.reshape(T, -1)
-    if obj is not None and layout.obj is not None:
-        qpos[:, list(layout.obj.qpos)] = obj
-    return qpos
 
 
 def replay(

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 import torch
 
-from src.artifacts import SIDES
+from src.artifacts import SIDES, Artifact
 from src.rl import observations as O
 from src.rl import rewards as R
 from src.rl.actions import ActionMap
@@ -25,7 +25,7 @@ from src.rl.task import TaskData
 from src.sim import virtual_controller as VC
 from src.sim.backends.base import SimBackend
 from src.sim.handmodel import HandModel
-from src.sim.layout import SceneLayout
+from src.sim.layout import SceneLayout, initial_qpos, object_states
 
 REWARD_TERMS = ("task", "imitation", "bc", "contact")
 
@@ -114,12 +114,9 @@ class BimanualEnv:
     # ------------------------------------------------------------------ state in and out of the backend
     def _initial_qpos(self) -> torch.Tensor:
         """(T, nq) the state an episode starting at frame k begins in: the demo object and the replayed hands."""
-        qpos0 = torch.as_tensor(self.backend.model.qpos0, dtype=torch.float32, device=self.device)
-        qpos = qpos0.expand(self.T, -1).clone()
-        qpos[:, self.layout.qpos.flatten()] = self.task.q_ref.flatten(1)
-        if self.layout.obj is not None:
-            qpos[:, self.layout.obj_qpos] = self.task.obj
-        return qpos
+        obj = self.task.obj.cpu().numpy() if self.layout.obj is not None else None
+        q = initial_qpos(self.backend.model, self.layout, self.task.q_ref.cpu().numpy(), obj)
+        return torch.as_tensor(q, dtype=torch.float32, device=self.device)
 
     def read(self) -> State:
         b, L = self.backend, self.layout
@@ -301,10 +298,8 @@ def compile_scene(
     return model, SceneLayout.from_model(model, hand)
 
 
-def first_frame_qpos(model: mujoco.MjModel, layout: SceneLayout, demo, retarget) -> np.ndarray:
-    """(nq,) the demonstration's first frame: the replayed hands and the object."""
-    from src.retarget.replay import initial_qpos, object_states
-
+def first_frame_qpos(model: mujoco.MjModel, layout: SceneLayout, demo: Artifact, retarget: Artifact) -> np.ndarray:
+    """(nq,) the demonstration's first frame, the replayed hands and the object, as `_initial_qpos` has it."""
     q_hands = np.stack([np.asarray(retarget[f"{s}/qpos"][:1]) for s in SIDES], axis=1)  # (1, 2, J)
     return initial_qpos(model, layout, q_hands, object_states(demo)[:1])[0]
 

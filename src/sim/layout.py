@@ -12,6 +12,7 @@ Contact sensors are MuJoCo's own (C and Warp alike), so both backends report the
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -146,6 +147,21 @@ class SceneLayout:
         return SceneLayout(**moved)
 
 
+def object_states(demo: Any) -> np.ndarray:
+    """(T, 8) the object's qpos block per frame of a demo: position, quaternion wxyz, hinge."""
+    return np.concatenate([demo["obj_pos"], demo["obj_quat"], demo["obj_hinge"][:, None]], axis=1).astype(np.float64)
+
+
+def initial_qpos(model: mujoco.MjModel, layout: SceneLayout, q_hands: np.ndarray, obj: np.ndarray | None) -> np.ndarray:
+    """(T, nq) states: hands at q_hands (T, 2, J), the object (if any) at obj (T, 8), the rest at qpos0."""
+    T = q_hands.shape[0]
+    qpos = np.tile(model.qpos0, (T, 1))
+    qpos[:, layout.qpos.cpu().numpy().ravel()] = q_hands.reshape(T, -1)
+    if obj is not None and layout.obj is not None:
+        qpos[:, list(layout.obj.qpos)] = obj
+    return qpos
+
+
 def _has_joint(model: mujoco.MjModel, name: str) -> bool:
     try:
         model.joint(name)
@@ -154,4 +170,4 @@ def _has_joint(model: mujoco.MjModel, name: str) -> bool:
     return True
 
 
-__all__ = ["PARTS", "SIDES", "SceneLayout", "add_sensors"]
+__all__ = ["PARTS", "SIDES", "SceneLayout", "add_sensors", "initial_qpos", "object_states"]

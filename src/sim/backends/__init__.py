@@ -33,9 +33,10 @@ def make_backend(
 ) -> SimBackend:
     """Create the backend for `model` with `num_worlds` worlds, stepping `substeps` physics steps per step().
 
-    `qpos_init` (nq,): a state to hold before the first reset. MuJoCo Warp steps every world once from it when
-    it captures its CUDA graph; the model's qpos0 (zero joint angles) can pile up more contacts than the pool
-    holds. (Don't write a pose into `model.qpos0` instead: hinge and slide joints measure from it.)
+    `qpos_init` (nq,), Warp only: where the worlds start before the first reset. MuJoCo Warp steps every world
+    once when it captures its CUDA graph, and from the model's qpos0 (zero joint angles) that can pile up more
+    contacts than the pool holds. The C backend steps nothing before a reset and ignores it. (Don't write a
+    pose into `model.qpos0` instead: hinge and slide joints measure from it.)
     """
     name = resolve_backend(backend)
     if name == "cpu":
