@@ -122,9 +122,7 @@ def build(cfg: DictConfig, hand: HandModel, demo: Artifact) -> tuple[dict[str, n
     if cfg.retarget.get("tracking", True):
         t1 = time.perf_counter()
         free_model, free_layout = R.compile_with_layout(hand, None, cfg.sim)
-        # one world stepped frame by frame with a read-back each: C MuJoCo beats a GPU there (0.08 s on a
-        # 2-core CPU against 35 s on an H100 for the long clip, most of it compiling kernels for this one use)
-        tracking = R.tracking(hand, free_model, free_layout, q_kin, int(cfg.sim.substeps), "cpu")
+        tracking = R.tracking(hand, free_model, free_layout, q_kin, int(cfg.sim.substeps))
         t_track = time.perf_counter() - t1
     arrays, meta = {}, {"names": {}, "metrics": {}}
     with torch_threads(cfg.retarget.get("threads")):

@@ -149,11 +149,13 @@ def penetration(model: mujoco.MjModel, qpos: np.ndarray) -> dict[str, np.ndarray
 
 
 def tracking(
-    hand: HandModel, model: mujoco.MjModel, layout: SceneLayout, q_kin: np.ndarray, substeps: int, backend: str = "auto"
+    hand: HandModel, model: mujoco.MjModel, layout: SceneLayout, q_kin: np.ndarray, substeps: int
 ) -> dict[str, dict[str, float]]:
     """Free-space PD tracking of q_kin (T, 2, J), one frame per control step; errors per side and group."""
     T = q_kin.shape[0]
-    b = make_backend(model, 1, backend, substeps=substeps)
+    # one world stepped frame by frame with a read-back each: C MuJoCo beats a GPU there (0.08 s on a 2-core
+    # CPU against 35 s on an H100 for the long clip, most of it compiling kernels for this one use)
+    b = make_backend(model, 1, "cpu", substeps=substeps)
     L = layout.to(b.device)
     q0 = torch.as_tensor(initial_qpos(model, layout, q_kin[:1], None), dtype=b.qpos.dtype, device=b.device)
     b.reset(torch.ones(1, dtype=torch.bool, device=b.device), q0, torch.zeros_like(b.qvel))
