@@ -2,7 +2,8 @@
 # Concurrent training runs on one GPU for <minutes> each: train.sh <minutes> <method>:<clip>[:<hand>[:<overrides>]] ...
 # <overrides>: Hydra overrides for that run only, space-separated in one quoted spec, e.g.
 # "ours:lidbox-0-100:allegro:env.terminations.early_task=0.5"; the run gets a run.tag made from them
-# (here -early_task_0.5), so variants of one method run side by side.
+# (here -early_task_0.5), so variants of one method run side by side; "ours:lidbox-0-100:allegro:seed=1" is
+# seed 1 of ours, untagged.
 # Each run logs to its run directory; the CSV logs, one combined stdout log and eval summaries go to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -20,8 +21,12 @@ for spec in "$@"; do
   hand=${hand:-allegro}
   tag="$method-$clip-$hand"
   runtag=""
-  if [ -n "${extra:-}" ]; then  # the tag keeps each override's last key and its value: -early_task_0.5
-    runtag="-$(echo "$extra" | sed -E 's/(^| )[^ =]*\.([^. =]+=)/\1\2/g' | tr -c 'A-Za-z0-9.\n' '_')"
+  # seed= is already in the run directory (seed<N>), so it makes no tag: seeds of one method stay one method
+  tagged=$(echo "${extra:-}" | tr ' ' '\n' | grep -v '^seed=' | paste -sd' ')
+  seed=$(echo "${extra:-}" | tr ' ' '\n' | sed -n 's/^seed=//p')
+  [ -z "$seed" ] || tag="$tag-seed$seed"  # the log's [tag] tells the seeds apart
+  if [ -n "$tagged" ]; then  # the tag keeps each override's last key and its value: -early_task_0.5
+    runtag="-$(echo "$tagged" | sed -E 's/(^| )[^ =]*\.([^. =]+=)/\1\2/g' | tr -c 'A-Za-z0-9.\n' '_')"
     tag="$tag$runtag"
   fi
   # one combined log with a [tag] on each line: the device brings back at most 8 files
