@@ -7,6 +7,7 @@
 # Each run logs to its run directory; the CSV logs, one combined stdout log and eval summaries go to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
+source scripts/device/tags.sh
 minutes=$1; shift
 out=${OUT:-outputs/device}; mkdir -p "$out"
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
@@ -19,16 +20,7 @@ pids=()
 for spec in "$@"; do
   IFS=: read -r method clip hand extra <<< "$spec"
   hand=${hand:-allegro}
-  tag="$method-$clip-$hand"
-  runtag=""
-  # seed= is already in the run directory (seed<N>), so it makes no tag: seeds of one method stay one method
-  tagged=$(echo "${extra:-}" | tr ' ' '\n' | grep -v '^seed=' | paste -sd' ')
-  seed=$(echo "${extra:-}" | tr ' ' '\n' | sed -n 's/^seed=//p')
-  [ -z "$seed" ] || tag="$tag-seed$seed"  # the log's [tag] tells the seeds apart
-  if [ -n "$tagged" ]; then  # the tag keeps each override's last key and its value: -early_task_0.5
-    runtag="-$(echo "$tagged" | sed -E 's/(^| )[^ =]*\.([^. =]+=)/\1\2/g' | tr -c 'A-Za-z0-9.\n' '_')"
-    tag="$tag$runtag"
-  fi
+  runtag=$(run_tag "${extra:-}"); tag=$(log_tag "$method" "$clip" "$hand" "${extra:-}")
   # one combined log with a [tag] on each line: the device brings back at most 8 files
   ( PYTHONUNBUFFERED=1 python -m src.rl.train hand=$hand clip=$clip method=$method sim=warp \
       paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} ${extra:-} "run.tag=$runtag" 2>&1 | sed -u "s/^/[$tag] /" >> "$out/train.log" ) &
