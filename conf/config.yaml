@@ -91,6 +91,14 @@ bench:                # python -m src.sim.bench (num_envs=..., steps=... are sho
   warmup: 10
   profile: true         # time the parts of an environment step (physics, observation, reward, ...)
 
+prebuild:             # python -m src.sim.prebuild: a scene's MuJoCo Warp kernels compiled for a GPU, on any machine
+  arch: 90              # CUDA compute capability of the card (H100 and H200: 90)
+  sm_count: 132         # its multiprocessors (H100 SXM and H200: 132); mujoco_warp sizes some grids by it
+  format: cubin         # cubin | ptx: what Warp on the GPU machine loads (cubin when its driver is older
+                        # than Warp's bundled toolkit, as on our device machine: driver 13.0, toolkit 13.4)
+  cache: null           # kernel cache folder to fill (null: Warp's, ~/.cache/warp or $WARP_CACHE_PATH)
+  threads: 2            # kernels compiled at once (NVRTC, one core each)
+
 retarget:             # src/retarget: kinematic retargeting of both hands, then the object-aware replay
   demo: null          # path of a demo artifact to use instead of preparing the clip (custom data, tests)
   device: ${device}   # torch device of the optimisation: auto | cpu | cuda | cuda:<n>

@@ -12,6 +12,7 @@ ENTRIES = [
     "src.rl.train",
     "src.eval.evaluate",
     "src.eval.heatmap",
+    "src.sim.prebuild",
 ]
 
 

@@ -78,3 +78,67 @@ def test_compile_workers_option():
     for bad in (-1, "many", 2.5, True):
         with pytest.raises(ValueError, match="sim.warp.compile_workers"):
             resolve_workers(bad, cpu)
+
+
+# The same scene, its CUDA kernels compiled on this machine (no GPU) for an H100/H200-class card.
+PREBUILD_CHILD = """
+import json, os, sys, mujoco, warp as wp
+from src.sim.backends.warp import WarpBackend
+from src.sim.backends.warp_compile import CudaTarget, discover, prebuild
+
+model = mujoco.MjModel.from_xml_string(sys.argv[1])
+target = CudaTarget(arch=90, sm_count=132)
+sizes = {"substeps": 2, "nconmax": 16, "njmax": 64}
+first = prebuild(model, sizes, target, threads=2)
+again = prebuild(model, sizes, target)
+b = WarpBackend.__new__(WarpBackend)
+fns = b.setup(model, 1, substeps=2, device="cpu", nconmax=16, njmax=64)
+on_cpu = discover(fns, b._wdev)
+as_cuda = discover(fns, b._wdev, target)
+cache = wp.config.kernel_cache_dir
+files = []
+for m, bd in as_cuda:
+    name = m.get_module_identifier(bd)
+    path = os.path.join(cache, name, name + ".sm90.cubin")
+    with open(path, "rb") as f:
+        files.append([path, f.read(4).hex(), os.path.exists(os.path.join(cache, name, name + ".meta"))])
+out = {"first": first, "again": again, "files": files, "cpu_launches": len(on_cpu),
+       "cpu_block_dims": sorted({bd for _, bd in on_cpu}), "cuda_block_dims": sorted({bd for _, bd in as_cuda}),
+       "cuda_modules": sorted({m.name for m, _ in as_cuda}), "cpu_modules": sorted({m.name for m, _ in on_cpu}),
+       "cpu_objects": sum(n.endswith(".o") for _, _, fs in os.walk(cache) for n in fs)}
+print(json.dumps(out))
+"""
+
+
+def test_prebuild_writes_cuda_binaries_for_every_variant_without_a_gpu(tmp_path):
+    env = dict(os.environ, WARP_CACHE_PATH=str(tmp_path / "kernels"), CUDA_VISIBLE_DEVICES="")
+    res = subprocess.run(
+        [sys.executable, "-c", PREBUILD_CHILD, XML], env=env, capture_output=True, text=True, timeout=900
+    )
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = json.loads(res.stdout.strip().splitlines()[-1])
+    first, again = out["first"], out["again"]
+    assert first["variants"] > 20 and first["compiled"] == first["variants"] == first["present"]
+    assert again["compiled"] == 0 and again["present"] == again["variants"]  # found in the cache, not redone
+    assert len(out["files"]) == first["variants"]
+    for path, magic, meta in out["files"]:
+        assert magic == "7f454c46" and meta, path  # an ELF cubin with its metadata, as Module.load expects
+    assert out["cpu_objects"] == 0  # nothing was compiled or run for the CPU
+    # the dry pass took the CUDA side: Warp's CUDA block size where the CPU's is 1, the same modules
+    assert out["cpu_block_dims"] == [1] and 256 in out["cuda_block_dims"]
+    assert out["cuda_modules"] == out["cpu_modules"]
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("prebuild.format=elf", "prebuild.format is 'elf'; expected cubin or ptx"),
+        ("prebuild.arch=sm90", "whole numbers"),
+    ],
+)
+def test_prebuild_bad_options_are_one_line_errors(override, message, tmp_path):
+    env = dict(os.environ, WARP_CACHE_PATH=str(tmp_path / "kernels"))
+    cmd = [sys.executable, "-m", "src.sim.prebuild", override, f"paths.outputs={tmp_path}"]
+    res = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2 and message in res.stderr.strip().splitlines()[-1], res.stderr[-2000:]
+    assert not (tmp_path / "kernels").exists()  # nothing written

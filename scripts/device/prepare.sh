@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Build (on the CPU) every stage artifact the GPU runs read, into outputs/devcache.
+# Build (on the CPU) every stage artifact the GPU runs read, into outputs/devcache, and every hand's MuJoCo
+# Warp kernels for the GPU (sm_90 cubins, see conf prebuild:), packed into outputs/devkernels.tar.gz.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 hands=${HANDS:-"allegro schunk inspire"}
@@ -10,3 +11,12 @@ for h in $hands; do
   done
 done
 du -sh outputs/devcache
+# kernels: the clips of one object share them, so one clip per hand (about 3 minutes each on 2 cores)
+for h in $hands; do
+  python -m src.sim.prebuild hand=$h clip=${clips%% *} paths.cache=outputs/devcache prebuild.cache=outputs/devkernels \
+    2>&1 | tail -n 1
+done
+# only what loading needs: binaries and metadata (not the CUDA sources or the link-time inputs)
+tar czf outputs/devkernels.tmp.tar.gz -C outputs/devkernels --exclude='*.cu' --exclude='lto' . \
+  && mv outputs/devkernels.tmp.tar.gz outputs/devkernels.tar.gz
+du -sh outputs/devkernels.tar.gz

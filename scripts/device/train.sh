@@ -14,7 +14,10 @@ nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
 # each (hand, clip)'s stage artifacts once, before the runs (solve.sh and compare.sh do this inside their
 # timed budget and set ARTIFACTS_READY)
 pairs=(); for spec in "$@"; do IFS=: read -r _ clip hand _ <<< "$spec"; pairs+=("${hand:-allegro}:$clip"); done
-[[ -n ${ARTIFACTS_READY:-} ]] || bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/train.log" || exit 1
+if [[ -z ${ARTIFACTS_READY:-} ]]; then
+  bash scripts/device/kernels.sh | tee -a "$out/train.log" || exit 1
+  bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/train.log" || exit 1
+fi
 stamp=$(mktemp); trap 'rm -f "$stamp"' EXIT  # this call's runs are those written after it
 pids=()
 for spec in "$@"; do

@@ -313,12 +313,25 @@ def env_settings(cfg) -> dict:
     return OmegaConf.to_container(merged, resolve=True)
 
 
+def scene_model(cfg, hand: HandModel, demo: Artifact) -> tuple[mujoco.MjModel, SceneLayout]:
+    """The compiled scene of `hand` and the demonstration's object, with the virtual controller's welds."""
+    from src.data.demo import object_xml
+
+    torque_scale = float(env_settings(cfg)["virtual_controller"]["torque_scale"])
+    return compile_scene(hand, object_xml(demo), cfg.sim, torque_scale)
+
+
+def warp_sizes(cfg) -> dict:
+    """MuJoCo Warp's per-world buffers from `sim.warp`: nconmax, and njmax (None: sized from the model)."""
+    w = cfg.sim.get("warp") or {}
+    return {"nconmax": int(w.get("nconmax") or 64), "njmax": int(w["njmax"]) if w.get("njmax") else None}
+
+
 def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> BimanualEnv:
     """Build the environment of (cfg.hand, cfg.clip) with `num_envs` worlds, making missing artifacts."""
 
     from src import artifacts
     from src.contact import ensure_contacts
-    from src.data.demo import object_xml
     from src.data.prepare import prepare_demo
     from src.retarget import ensure_retarget
     from src.sim.backends import make_backend, resolve_backend
@@ -330,16 +343,13 @@ def make_env(cfg, num_envs: int, device: torch.device | str | None = None) -> Bi
     contacts = artifacts.load(ensure_contacts(cfg), "contacts")
     hand = load_hand(cfg.hand)
     vc = e["virtual_controller"]
-    model, layout = compile_scene(hand, object_xml(demo), cfg.sim, float(vc["torque_scale"]))
+    model, layout = scene_model(cfg, hand, demo)
     backend_name = resolve_backend(cfg.sim.backend)
     dev = torch.device(device) if device is not None else resolve_device(cfg.device)
     options = {}
     if backend_name == "warp":
         w = cfg.sim.get("warp") or {}
-        nconmax = int(w.get("nconmax") or 64)
-        njmax = int(w["njmax"]) if w.get("njmax") else None  # None: sized from the model by the backend
-        workers = w.get("compile_workers", "auto")
-        options = {"device": str(dev), "nconmax": nconmax, "njmax": njmax, "compile_workers": workers}
+        options = {"device": str(dev), **warp_sizes(cfg), "compile_workers": w.get("compile_workers", "auto")}
         options["qpos_init"] = first_frame_qpos(model, layout, demo, retarget)
     backend = make_backend(model, num_envs, backend_name, substeps=cfg.sim.substeps, **options)
     dt = cfg.sim.timestep * cfg.sim.substeps

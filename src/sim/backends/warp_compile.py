@@ -9,12 +9,17 @@ share into the cache; the parent then loads everything from there. A variant tha
 produce is simply compiled by the parent when it loads it, so the result never depends on the workers;
 only the time does.
 
+`prebuild` runs the same dry pass on any machine, the CPU included, as if the scene were on a CUDA card
+of a given architecture, and compiles those variants into the kernel cache with Warp's bundled NVRTC: a
+cache built here can travel to a fresh GPU machine, which then loads instead of compiling.
+
 Worker entry: `python -m src.sim.backends.warp_compile <job.npz> <rank> <nranks>` (started by `precompile`).
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import os
 import subprocess
@@ -22,6 +27,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import mujoco
@@ -34,20 +40,45 @@ REPO = Path(__file__).resolve().parents[3]  # workers run `python -m src...` fro
 Variant = tuple[object, int]  # (warp Module, block_dim): Warp compiles one binary per pair
 
 
-def _block_dim(device: wp.context.Device, requested: int | None) -> int:
+@dataclasses.dataclass(frozen=True)
+class CudaTarget:
+    """The card a dry pass on another device stands in for (`prebuild`)."""
+
+    arch: int  # compute capability, e.g. 90 for H100 and H200
+    sm_count: int  # multiprocessors: mujoco_warp sizes some launch grids by it (grids only, not kernels)
+
+
+class _AsCuda:
+    """A device that answers mujoco_warp's host-side `wp.get_device().is_cuda` checks as the target card,
+    so the dry pass takes the CUDA branches (block sizes, graph-conditional loops); all else is the real one."""
+
+    def __init__(self, device: wp.context.Device, target: CudaTarget):
+        self._device, self.arch, self.sm_count = device, target.arch, target.sm_count
+
+    is_cuda, is_cpu = True, False
+
+    def __getattr__(self, name: str):
+        return getattr(self._device, name)
+
+
+def _block_dim(cuda: bool, requested: int | None) -> int:
     """The block size `wp.launch` resolves a request to (its documented defaults: 256 on CUDA, 1 on CPU)."""
-    if device.is_cpu:
+    if not cuda:
         return requested if requested and requested > 1 and wp.config.enable_cpu_blocks else 1
     return requested if requested and requested > 0 else 256
 
 
 @contextlib.contextmanager
-def _recording(variants: dict[tuple[int, int], Variant], device: wp.context.Device) -> Iterator[None]:
-    """Within: launches record their kernel's module variant and do nothing; device loops run once."""
+def _recording(
+    variants: dict[tuple[int, int], Variant], device: wp.context.Device, target: CudaTarget | None = None
+) -> Iterator[None]:
+    """Within: launches record their kernel's module variant and do nothing; device loops run once. With a
+    `target`, launches resolve block sizes as on CUDA and `wp.get_device()` answers as that card."""
+    cuda = device.is_cuda or target is not None
 
     def launch(kernel, *args, **kwargs) -> None:
         requested = kwargs.get("block_dim", args[11] if len(args) > 11 else None)  # wp.launch's 13th parameter
-        bd = _block_dim(device, requested)
+        bd = _block_dim(cuda, requested)
         variants.setdefault((id(kernel.module), bd), (kernel.module, bd))
 
     def capture_while(condition, while_body, stream=None, **kwargs) -> None:
@@ -58,22 +89,46 @@ def _recording(variants: dict[tuple[int, int], Variant], device: wp.context.Devi
             if callable(branch):
                 branch(**kwargs)
 
-    saved = {name: getattr(wp, name) for name in ("launch", "launch_tiled", "capture_while", "capture_if")}
+    real_get_device = wp.get_device
+
+    def get_device(ident=None):
+        d = real_get_device(ident)
+        return _AsCuda(d, target) if target is not None and d == device else d
+
+    def suggested_block_size(kernel, device=None) -> tuple[int, int]:
+        return 256, 8 * target.sm_count  # sizes launch grids only; the real query would load the module
+
+    runtime = wp._src.context.runtime  # Warp's own lookups (arrays, modules) get the real device back
+    real_lookup = runtime.get_device
+
+    def lookup(ident=None):
+        return real_lookup(ident._device if isinstance(ident, _AsCuda) else ident)
+
+    names = ("launch", "launch_tiled", "capture_while", "capture_if", "get_device", "get_suggested_block_size")
+    saved = {name: getattr(wp, name) for name in names}
     wp.launch, wp.launch_tiled, wp.capture_while, wp.capture_if = launch, launch, capture_while, capture_if
+    if target is not None:
+        wp.get_device, wp.get_suggested_block_size = get_device, suggested_block_size
+        runtime.get_device = lookup
     try:
         yield
     finally:
         for name, fn in saved.items():
             setattr(wp, name, fn)
+        if target is not None:
+            del runtime.get_device  # the class's method again
 
 
-def discover(fns: list[Callable[[], None]], device: wp.context.Device) -> list[Variant]:
-    """The module variants that calling `fns` on `device` would load, in first-use order.
+def discover(
+    fns: list[Callable[[], None]], device: wp.context.Device, target: CudaTarget | None = None
+) -> list[Variant]:
+    """The module variants that calling `fns` on `device` would load, in first-use order; with a `target`,
+    those that the same calls on that CUDA card would load.
 
     No kernel runs; the entry points' own host-side buffer setup (fills, copies) still does, and the
     real first call redoes it."""
     variants: dict[tuple[int, int], Variant] = {}
-    with _recording(variants, device):
+    with _recording(variants, device, target):
         for fn in fns:
             fn()
     return list(variants.values())
@@ -148,9 +203,9 @@ def precompile(
     """Compile what `fns` need with up to `workers` processes, then load it here; counts and seconds."""
     t0 = time.perf_counter()
     variants = discover(fns, device)
-    todo = missing(variants, device) if wp.config.cache_kernels else []
+    todo = missing(variants, device) if wp.config.cache_kernels else list(range(len(variants)))
     made = 0
-    if workers > 1 and todo:
+    if workers > 1 and todo and wp.config.cache_kernels:
         failed = fill_cache(model, sizes, device, todo, workers)
         if failed:
             log.warning("%d kernel-compile workers failed; their modules compile here", failed)
@@ -158,12 +213,49 @@ def precompile(
     t1 = time.perf_counter()
     for module, bd in variants:
         module.load(device, bd)
-    stats = {"variants": float(len(variants)), "compiled_by_workers": float(made)}
-    stats |= {"workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
+    stats = {"variants": float(len(variants)), "cached": float(len(variants) - len(todo))}
+    stats |= {"compiled_by_workers": float(made), "workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
     log.info(
-        "kernels: %d module variants, %d compiled by workers in %.1f s, then loaded here in %.1f s",
+        "kernels: %d module variants, %d already in the cache, %d compiled by workers in %.1f s, "
+        "then loaded here in %.1f s",
         *stats.values(),
     )
+    return stats
+
+
+def prebuild(
+    model: mujoco.MjModel, sizes: dict[str, int], target: CudaTarget, fmt: str = "cubin", threads: int = 1
+) -> dict[str, float]:
+    """Compile the CUDA kernels a scene of `model` would load on a `target` card into Warp's kernel cache,
+    on this machine's CPU (no GPU needed). `sizes`: substeps, nconmax, njmax as the run will use them (the
+    kernels do not depend on the number of worlds). `fmt`: cubin or ptx, whichever Warp on the GPU machine
+    loads (cubin when its driver is older than Warp's toolkit). Returns counts and seconds."""
+    from src.sim.backends.warp import WarpBackend
+
+    if fmt not in ("cubin", "ptx"):
+        raise ValueError(f"prebuild format is {fmt!r}; expected cubin or ptx")
+    t0 = time.perf_counter()
+    backend = WarpBackend.__new__(WarpBackend)
+    fns = backend.setup(model, **(sizes | {"num_worlds": 1}), device="cpu")
+    variants = discover(fns, backend._wdev, target)
+    ext = f".sm{target.arch}.{fmt}"
+
+    def compile_one(variant: Variant) -> bool:
+        module, bd = variant
+        module.get_module_hash(bd)  # resolves this variant's options, as Module.load does
+        options = module.resolved_options[bd]
+        return module._compile(None, output_arch=target.arch, use_ptx=fmt == "ptx", options=options)
+
+    with ThreadPoolExecutor(max(1, threads)) as pool:  # NVRTC runs outside Warp's codegen lock
+        compiled = sum(pool.map(compile_one, variants))
+    cache = wp.config.kernel_cache_dir
+    present = sum(
+        os.path.exists(os.path.join(cache, m.get_module_identifier(bd), m.get_module_identifier(bd) + ext))
+        for m, bd in variants
+    )
+    stats = {"variants": float(len(variants)), "compiled": float(compiled), "present": float(present)}
+    stats["seconds"] = time.perf_counter() - t0
+    log.info("prebuild sm_%d %s: %d variants, %d compiled, %d in the cache, %.1f s", target.arch, fmt, *stats.values())
     return stats
 
 
