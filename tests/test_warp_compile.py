@@ -84,7 +84,7 @@ def test_compile_workers_option():
 PREBUILD_CHILD = """
 import json, os, sys, mujoco, warp as wp
 from src.sim.backends.warp import WarpBackend
-from src.sim.backends.warp_compile import CudaTarget, discover, prebuild
+from src.sim.backends.warp_compile import CudaTarget, discover, missing, prebuild
 
 model = mujoco.MjModel.from_xml_string(sys.argv[1])
 target = CudaTarget(arch=90, sm_count=132)
@@ -105,7 +105,8 @@ for m, bd in as_cuda:
 out = {"first": first, "again": again, "files": files, "cpu_launches": len(on_cpu),
        "cpu_block_dims": sorted({bd for _, bd in on_cpu}), "cuda_block_dims": sorted({bd for _, bd in as_cuda}),
        "cuda_modules": sorted({m.name for m, _ in as_cuda}), "cpu_modules": sorted({m.name for m, _ in on_cpu}),
-       "cpu_objects": sum(n.endswith(".o") for _, _, fs in os.walk(cache) for n in fs)}
+       "cpu_objects": sum(n.endswith(".o") for _, _, fs in os.walk(cache) for n in fs),
+       "cpu_missing": len(missing(on_cpu, b._wdev))}
 print(json.dumps(out))
 """
 
@@ -124,6 +125,7 @@ def test_prebuild_writes_cuda_binaries_for_every_variant_without_a_gpu(tmp_path)
     for path, magic, meta in out["files"]:
         assert magic == "7f454c46" and meta, path  # an ELF cubin with its metadata, as Module.load expects
     assert out["cpu_objects"] == 0  # nothing was compiled or run for the CPU
+    assert out["cpu_missing"] == out["cpu_launches"]  # and cubins do not count as the CPU's binaries
     # the dry pass took the CUDA side: Warp's CUDA block size where the CPU's is 1, the same modules
     assert out["cpu_block_dims"] == [1] and 256 in out["cuda_block_dims"]
     assert out["cuda_modules"] == out["cpu_modules"]

@@ -135,13 +135,18 @@ def discover(
 
 
 def missing(variants: list[Variant], device: wp.context.Device) -> list[int]:
-    """Indices of the variants neither loaded in this process nor present in the kernel cache."""
+    """Indices of the variants neither loaded in this process nor present in the kernel cache for `device`."""
     cache = wp.config.kernel_cache_dir or ""
 
     def have(module, bd: int) -> bool:
         if (device.context, bd) in module.execs:
             return True
-        return bool(cache) and os.path.isdir(os.path.join(cache, module.get_module_identifier(bd)))
+        # the binary this device loads, not just the variant's folder: a prebuilt cubin does not serve a
+        # device that wants PTX (or a CPU object)
+        folder = os.path.join(cache, module.get_module_identifier(bd))
+        return bool(cache) and os.path.exists(
+            os.path.join(folder, module._get_compile_output_name(device, block_dim=bd))
+        )
 
     return [i for i, (m, bd) in enumerate(variants) if not have(m, bd)]
 
