@@ -113,3 +113,14 @@ def test_maniptrans_schedule():
     assert s.values(0.39)["friction"] == pytest.approx(4.0 * 0.25**0.25)
     assert s.update(0, 0.0) and not s.update(1, 0.1) and s.update(2, 0.2)
     assert exp_schedule(1.0, 0.01, 1.0, 0.1, 1.0) == pytest.approx(0.01)
+
+
+def test_settled_only_on_the_final_task():
+    # best checkpoints are tracked only then: episodes under ManipTrans's easier physics score higher
+    # (a CPU run kept a best.pt from friction 1.8, which scored 0.40 ADD-AUC at friction 1, its last 0.8)
+    s = ManipTransSchedule(final=0.7, interval=0.1)
+    assert not s.settled(0.0) and not s.settled(0.69) and s.settled(0.7) and s.settled(1.0)
+    c = make(hard_stop=0.5)
+    assert not c.settled(0.0)
+    c.update(0, 0.6)  # past the hard stop: gains zero
+    assert not c.active and c.settled(0.6)

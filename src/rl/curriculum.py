@@ -67,6 +67,10 @@ class VirtualControllerCurriculum:
     def active(self) -> bool:
         return self.kp > 0.0
 
+    def settled(self, progress: float) -> bool:
+        """Whether training now sees the final task: the controllers are off."""
+        return not self.active
+
     def record(self, episode_means: dict[str, torch.Tensor], lengths: torch.Tensor, clip_len: int) -> None:
         """Append finished episodes: per-step mean reward of each term (E,) and lengths (E,)."""
         for k in TERMS:
@@ -170,6 +174,10 @@ class ManipTransSchedule:
         }
         v["gravity"] = 9.81 - v["gravity"]
         return v
+
+    def settled(self, progress: float) -> bool:
+        """Whether training now sees the final task: full gravity, final friction and thresholds."""
+        return progress >= self.final - 1e-9
 
     def update(self, iteration: int, progress: float = 0.0) -> bool:
         """True when the scheduled values changed."""

@@ -214,8 +214,8 @@ class Trainer:
             c.record({k: ep["episode"][:, i] for i, k in enumerate(names)}, ep["length"] + 1, self.env.T)
         if c is not None and c.update(self.iteration, self.progress()):
             settings = apply_curriculum(c, self.env, self.progress(), self.gen)
-            if isinstance(c, VirtualControllerCurriculum):  # the reference resets the best tracker on a change
-                self.best, self.recent_task = -math.inf, deque(maxlen=100)
+            # as the reference does on a change of gains: episodes of an easier task don't count toward best
+            self.best, self.recent_task = -math.inf, deque(maxlen=100)
         if len(self.recent_task) >= min(20, self.recent_task.maxlen) and self._stable_for_best():
             mean = sum(self.recent_task) / len(self.recent_task)
             if mean > self.best:
@@ -225,9 +225,10 @@ class Trainer:
         return row
 
     def _stable_for_best(self) -> bool:
-        """Best checkpoints are only meaningful once the object is free (curriculum over, or none)."""
+        """Best checkpoints are only meaningful on the final task: the virtual controllers off, ManipTrans's
+        gravity, friction and thresholds at their final values (episodes under its easier physics score higher)."""
         c = self.curriculum
-        return not isinstance(c, VirtualControllerCurriculum) or not c.active
+        return c is None or c.settled(self.progress())
 
     def evaluate(self) -> tuple[float, float]:
         from src.eval.rollout import rollout, score
