@@ -11,7 +11,8 @@ for h in $hands; do
   done
 done
 du -sh outputs/devcache
-# kernels: the clips of one object share them, so one clip per hand (about 3 minutes each on 2 cores)
+# kernels: the clips of one object share them, so one clip per hand (3 minutes for the first on 2 cores,
+# 0.5-1.5 for each further one: most modules are shared)
 for h in $hands; do
   python -m src.sim.prebuild hand=$h clip=${clips%% *} paths.cache=outputs/devcache prebuild.cache=outputs/devkernels \
     2>&1 | tail -n 1
