@@ -96,7 +96,11 @@ def _recording(
         return _AsCuda(d, target) if target is not None and d == device else d
 
     def suggested_block_size(kernel, device=None) -> tuple[int, int]:
-        return 256, 8 * target.sm_count  # sizes launch grids only; the real query would load the module
+        # the real query loads the module at its default block size, so that variant is needed too; the
+        # answer only sizes launch grids
+        bd = _block_dim(True, kernel.module.options["block_dim"])
+        variants.setdefault((id(kernel.module), bd), (kernel.module, bd))
+        return 256, 8 * target.sm_count
 
     runtime = wp._src.context.runtime  # Warp's own lookups (arrays, modules) get the real device back
     real_lookup = runtime.get_device
