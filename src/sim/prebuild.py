@@ -31,7 +31,7 @@ def main(cfg: DictConfig) -> str:
     from src.data.prepare import prepare_demo
     from src.rl.env import scene_model, warp_sizes
     from src.sim.backends.warp import default_njmax
-    from src.sim.backends.warp_compile import CudaTarget, prebuild
+    from src.sim.backends.warp_compile import FORMATS, CudaTarget, prebuild
     from src.sim.handmodel import load_hand
 
     try:
@@ -39,8 +39,8 @@ def main(cfg: DictConfig) -> str:
     except (TypeError, ValueError):
         msg = f"prebuild.arch and prebuild.sm_count must be whole numbers, got {p.arch!r}, {p.sm_count!r}"
         raise StageError(msg) from None
-    if str(p.format) not in ("cubin", "ptx"):
-        raise StageError(f"prebuild.format is {p.format!r}; expected cubin or ptx")
+    if str(p.format) not in FORMATS:  # checked before anything is built
+        raise StageError(f"prebuild.format is {p.format!r}; expected {' or '.join(FORMATS)}")
     demo = artifacts.load(prepare_demo(cfg), "demo")
     model, _ = scene_model(cfg, load_hand(cfg.hand), demo)
     sizes = warp_sizes(cfg)

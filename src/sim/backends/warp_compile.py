@@ -38,6 +38,7 @@ log = logging.getLogger("warp_compile")
 
 REPO = Path(__file__).resolve().parents[3]  # workers run `python -m src...` from here
 Variant = tuple[object, int]  # (warp Module, block_dim): Warp compiles one binary per pair
+FORMATS = ("cubin", "ptx")  # what `prebuild` writes for a CUDA card
 
 
 @dataclasses.dataclass(frozen=True)
@@ -76,10 +77,12 @@ def _recording(
     `target`, launches resolve block sizes as on CUDA and `wp.get_device()` answers as that card."""
     cuda = device.is_cuda or target is not None
 
-    def launch(kernel, *args, **kwargs) -> None:
-        requested = kwargs.get("block_dim", args[11] if len(args) > 11 else None)  # wp.launch's 13th parameter
+    def record(kernel, requested: int | None) -> None:
         bd = _block_dim(cuda, requested)
         variants.setdefault((id(kernel.module), bd), (kernel.module, bd))
+
+    def launch(kernel, *args, **kwargs) -> None:
+        record(kernel, kwargs.get("block_dim", args[11] if len(args) > 11 else None))  # wp.launch's 13th parameter
 
     def capture_while(condition, while_body, stream=None, **kwargs) -> None:
         while_body(**kwargs)
@@ -98,8 +101,7 @@ def _recording(
     def suggested_block_size(kernel, device=None) -> tuple[int, int]:
         # the real query loads the module at its default block size, so that variant is needed too; the
         # answer only sizes launch grids
-        bd = _block_dim(True, kernel.module.options["block_dim"])
-        variants.setdefault((id(kernel.module), bd), (kernel.module, bd))
+        record(kernel, kernel.module.options["block_dim"])
         return 256, 8 * target.sm_count
 
     runtime = wp._src.context.runtime  # Warp's own lookups (arrays, modules) get the real device back
@@ -241,25 +243,31 @@ def prebuild(
     loads (cubin when its driver is older than Warp's toolkit). Returns counts and seconds."""
     from src.sim.backends.warp import WarpBackend
 
-    if fmt not in ("cubin", "ptx"):
-        raise ValueError(f"prebuild format is {fmt!r}; expected cubin or ptx")
+    if fmt not in FORMATS:
+        raise ValueError(f"prebuild format is {fmt!r}; expected one of {', '.join(FORMATS)}")
     t0 = time.perf_counter()
     backend = WarpBackend.__new__(WarpBackend)
     fns = backend.setup(model, **(sizes | {"num_worlds": 1}), device="cpu")
     variants = discover(fns, backend._wdev, target)
-    ext = f".sm{target.arch}.{fmt}"
+    use_ptx = fmt == "ptx"
 
     def compile_one(variant: Variant) -> bool:
         module, bd = variant
         module.get_module_hash(bd)  # resolves this variant's options, as Module.load does
         options = module.resolved_options[bd]
-        return module._compile(None, output_arch=target.arch, use_ptx=fmt == "ptx", options=options)
+        return module._compile(None, output_arch=target.arch, use_ptx=use_ptx, options=options)
 
     with ThreadPoolExecutor(max(1, threads)) as pool:  # NVRTC runs outside Warp's codegen lock
         compiled = sum(pool.map(compile_one, variants))
     cache = wp.config.kernel_cache_dir
     present = sum(
-        os.path.exists(os.path.join(cache, m.get_module_identifier(bd), m.get_module_identifier(bd) + ext))
+        os.path.exists(
+            os.path.join(
+                cache,
+                m.get_module_identifier(bd),
+                m._get_compile_output_name(None, target.arch, use_ptx=use_ptx, block_dim=bd),
+            )
+        )
         for m, bd in variants
     )
     stats = {"variants": float(len(variants)), "compiled": float(compiled), "present": float(present)}
