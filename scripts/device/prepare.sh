@@ -3,6 +3,14 @@
 # Warp kernels for the GPU (sm_90 cubins, see conf prebuild:), packed into outputs/devkernels.tar.gz.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# Kernels load only under the Warp and MuJoCo Warp that built them: build with the versions staged for the
+# device (.devwhl, from ../shared/device/stage-wheels.sh), which may be older than what pip gives here
+pins() { sed -n 's#^\(wheels/\)\{0,1\}\(warp[-_]lang\|mujoco[-_]warp\)[-=]\{1,2\}\([0-9.]*[0-9]\).*#\2==\3#Ip' | tr _ - | tr A-Z a-z | sort | paste -sd' '; }
+if compgen -G ".devwhl/p*/part.*" > /dev/null; then
+  staged=$(cat .devwhl/p*/part.* | tar t | pins); here=$(pip freeze 2>/dev/null | pins)
+  [[ $staged == "$here" ]] || { echo "prepare.sh: the device gets $staged but this Python has $here;" \
+    "kernels built here would not load there: pip install $staged" >&2; exit 1; }
+fi
 hands=${HANDS:-"allegro schunk inspire"}
 clips=${CLIPS:-"lidbox-0-100 lidbox-0-300"}
 for h in $hands; do
