@@ -7,7 +7,7 @@ cd "$(dirname "$0")/../.."
 # device (.devwhl, from ../shared/device/stage-wheels.sh), which may be older than what pip gives here
 pins() { sed -n 's#^\(wheels/\)\{0,1\}\(warp[-_]lang\|mujoco[-_]warp\)[-=]\{1,2\}\([0-9.]*[0-9]\).*#\2==\3#Ip' | tr _ - | tr A-Z a-z | sort | paste -sd' '; }
 if compgen -G ".devwhl/p*/part.*" > /dev/null; then
-  staged=$(cat .devwhl/p*/part.* | tar t | pins); here=$(pip freeze 2>/dev/null | pins)
+  staged=$(cat .devwhl/p*/part.* | tar t | pins); here=$(python -m pip freeze 2>/dev/null | pins)
   [[ $staged == "$here" ]] || { echo "prepare.sh: the device gets $staged but this Python has $here;" \
     "kernels built here would not load there: pip install $staged" >&2; exit 1; }
 fi
