@@ -5,9 +5,10 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 # Kernels load only under the Warp and MuJoCo Warp that built them: build with the versions staged for the
 # device (.devwhl, from ../shared/device/stage-wheels.sh), which may be older than what pip gives here
-pins() { sed -n 's#^\(wheels/\)\{0,1\}\(warp[-_]lang\|mujoco[-_]warp\)[-=]\{1,2\}\([0-9.]*[0-9]\).*#\2==\3#Ip' | tr _ - | tr A-Z a-z | sort | paste -sd' '; }
 if compgen -G ".devwhl/p*/part.*" > /dev/null; then
-  staged=$(cat .devwhl/p*/part.* | tar t | pins); here=$(python -m pip freeze 2>/dev/null | pins)
+  staged=$(cat .devwhl/p*/part.* | tar t | sed -n 's#^wheels/\(warp_lang\|mujoco_warp\)-\([^-]*\)-.*#\1==\2#p' \
+    | tr _ - | sort | paste -sd' ')
+  here=$(python -m pip freeze 2>/dev/null | grep -iE '^(warp-lang|mujoco-warp)==' | tr A-Z a-z | sort | paste -sd' ')
   [[ $staged == "$here" ]] || { echo "prepare.sh: the device gets $staged but this Python has $here;" \
     "kernels built here would not load there: pip install $staged" >&2; exit 1; }
 fi
