@@ -106,6 +106,32 @@ def test_killed_run_resumes_where_it_stopped(outputs):
     assert torch.load(run / "last.pt", weights_only=False)["iteration"] == k + 3
 
 
+@pytest.mark.slow
+def test_best_by_eval_keeps_the_checkpoint_of_the_highest_add_auc(outputs):
+    args = ("rl=smoke", "method=task_aux", f"paths.outputs={outputs}", "eval.episodes=2", "run.tag=-best-eval")
+    r = run_module("src.rl.train", *args, "rl.best_by=eval", "rl.eval_every=1", "rl.max_iterations=4")
+    assert r.returncode == 0, r.stderr[-3000:]
+    run = Path(last_line(r.stdout))
+    with (run / "log.csv").open() as f:
+        auc = [float(row["add_auc"]) for row in csv.DictReader(f)]
+    best = torch.load(run / "best.pt", weights_only=False)
+    assert len(auc) == 4 and best["best"] == pytest.approx(max(auc), abs=1e-5)  # log.csv rounds
+    assert best["iteration"] == auc.index(max(auc)) + 1
+
+
+def test_best_by_is_checked_before_training():
+    from omegaconf import OmegaConf
+
+    from src.entry import StageError
+    from src.rl.train import best_rule
+
+    assert best_rule(OmegaConf.create({"best_by": "eval", "eval_every": 5})) == "eval"
+    with pytest.raises(StageError, match="rl.best_by 'ADD' is not one of task, eval"):
+        best_rule(OmegaConf.create({"best_by": "ADD", "eval_every": 5}))
+    with pytest.raises(StageError, match="rl.eval_every > 0"):
+        best_rule(OmegaConf.create({"best_by": "eval", "eval_every": 0}))
+
+
 def test_other_config_in_the_same_run_dir_is_refused(outputs, tmp_path):
     from src.rl.checkpoint import config_difference
 

@@ -7,6 +7,8 @@ max_iterations: ${if_cuda:2000,1000}
 max_minutes: ${if_cuda:60,10}  # wall-clock budget; training stops at whichever comes first
 eval_every: ${if_cuda:50,20}   # iterations between ADD-AUC evaluations (0: only at the end)
 checkpoint_every: 10
+best_by: task                # best.pt: task (highest mean task reward of the last 100 episodes, the reference's
+                             # rule) or eval (highest in-training ADD-AUC, deterministic; needs eval_every > 0)
 profile: false               # log the policy / environment / reward-normalisation share of each collection
                              # (synchronises the GPU around each part, so a little slower)
 ppo:

@@ -81,6 +81,7 @@ class Trainer:
 
     def __init__(self, cfg: DictConfig, run_dir: Path):
         self.cfg, self.run_dir = cfg, run_dir
+        self.best_by = best_rule(cfg.rl)
         ckpt.seed_everything(int(cfg.seed))
         self.env = make_env(cfg, int(cfg.rl.num_envs))
         self.ppo = PPO(
@@ -177,6 +178,8 @@ class Trainer:
             every = int(cfg.rl.eval_every)
             if every and self.iteration % every == 0:
                 row["add_auc"], row["add_auc_std"] = self.evaluate()
+                if self.best_by == "eval":
+                    self._consider_best(row["add_auc"])
             row["time_iteration_s"] = time.perf_counter() - t0  # with bookkeeping, curriculum and evaluation
             logger.log(row)
             if self.iteration % int(cfg.rl.checkpoint_every) == 0:
@@ -216,13 +219,15 @@ class Trainer:
             settings = apply_curriculum(c, self.env, self.progress(), self.gen)
             # as the reference does on a change of gains: episodes of an easier task don't count toward best
             self.best, self.recent_task = -math.inf, deque(maxlen=100)
-        if len(self.recent_task) >= min(20, self.recent_task.maxlen) and self._stable_for_best():
-            mean = sum(self.recent_task) / len(self.recent_task)
-            if mean > self.best:
-                self.best = mean
-                self.save("best")
+        if self.best_by == "task" and len(self.recent_task) >= min(20, self.recent_task.maxlen):
+            self._consider_best(sum(self.recent_task) / len(self.recent_task))
         row["settings"] = settings
         return row
+
+    def _consider_best(self, score: float) -> None:
+        if self._stable_for_best() and score > self.best:
+            self.best = score
+            self.save("best")
 
     def _stable_for_best(self) -> bool:
         """Best checkpoints are only meaningful on the final task: the virtual controllers off, ManipTrans's
@@ -252,6 +257,16 @@ class Trainer:
             Provenance("train", OmegaConf.to_container(self.cfg, resolve=True)),
             {"checkpoints": ["best.pt", "last.pt"], "iteration": self.iteration, "obs_dim": self.env.obs_dim},
         )
+
+
+def best_rule(rl: DictConfig) -> str:
+    """`rl.best_by`, checked: what picks `best.pt`."""
+    rule = str(rl.get("best_by", "task"))
+    if rule not in ("task", "eval"):
+        raise StageError(f"rl.best_by '{rule}' is not one of task, eval")
+    if rule == "eval" and int(rl.eval_every) <= 0:
+        raise StageError("rl.best_by=eval picks best.pt by the in-training evaluations: set rl.eval_every > 0")
+    return rule
 
 
 def prepare_run_dir(cfg: DictConfig, run_dir: Path) -> dict | None:
