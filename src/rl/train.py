@@ -261,7 +261,7 @@ class Trainer:
 
 def best_rule(rl: DictConfig) -> str:
     """`rl.best_by`, checked: what picks `best.pt`."""
-    rule = str(rl.get("best_by", "task"))
+    rule = str(rl.best_by)  # the default lives in conf/rl/default.yaml
     if rule not in ("task", "eval"):
         raise StageError(f"rl.best_by '{rule}' is not one of task, eval")
     if rule == "eval" and int(rl.eval_every) <= 0:
