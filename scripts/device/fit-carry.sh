@@ -15,7 +15,8 @@ mapfile -t parts < <(printf '%s\n' "${parts[@]%/}" | sort -V)
 last=${parts[-1]}
 [[ -f $last/install.sh ]] || { echo "fit-carry.sh: $last/install.sh not found" >&2; exit 2; }
 bytes() { du -cb "$@" 2>/dev/null | tail -n 1 | cut -f1; }
-tree=$(git ls-files -co --exclude-standard -z | xargs -0 du -cb 2>/dev/null | tail -n 1 | cut -f1)
+# one du over the whole list: xargs could split it and leave only the last batch's total
+tree=$(git ls-files -co --exclude-standard -z | du -cb --files0-from=- 2>/dev/null | tail -n 1 | cut -f1)
 carried=$(bytes outputs/devcache outputs/devkernels.tar.gz)
 need=$((tree + carried + $(bytes "$last")))
 if ((need > limit)); then
