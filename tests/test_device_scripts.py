@@ -40,47 +40,82 @@ def test_log_tag_tells_seeds_and_variants_apart():
 FIT = TAGS.parent / "fit-carry.sh"
 
 
-def fake_checkout(root: Path, part_kib: int, cache_kib: int) -> None:
-    """A git checkout with the device script, staged wheel parts and a devcache, sizes in KiB."""
+def fake_checkout(root: Path, first_kib: int, last_kib: int, cache_kib: int) -> bytes:
+    """A git checkout with the device script, two staged wheel parts and a devcache, sizes in KiB.
+
+    Returns the wheels' bundle: the parts joined in the order the machine joins them."""
     (root / "scripts" / "device").mkdir(parents=True)
     (root / "scripts" / "device" / "fit-carry.sh").write_text(FIT.read_text())
     (root / ".gitignore").write_text(".devwhl/\noutputs/\n")
-    for folder, name, kib in [("p1", "part.00", 100), ("p2", "part.01", part_kib)]:
+    bundle = b""
+    for i, (folder, name, kib) in enumerate([("p1", "part.00", first_kib), ("p2", "part.01", last_kib)]):
         (root / ".devwhl" / folder).mkdir(parents=True)
-        (root / ".devwhl" / folder / name).write_bytes(bytes(range(256)) * 4 * kib)
+        data = bytes((b + i) % 256 for b in range(256)) * 4 * kib  # distinct parts: order errors show
+        (root / ".devwhl" / folder / name).write_bytes(data)
+        bundle += data
     (root / ".devwhl" / "p2" / "install.sh").write_text("echo install\n")
     (root / "outputs" / "devcache").mkdir(parents=True)
     (root / "outputs" / "devcache" / "a.npz").write_bytes(b"\0" * 1024 * cache_kib)
     (root / "outputs" / "devkernels.tar.gz").write_bytes(b"\0" * 1024 * 10)
     subprocess.run(["git", "init", "-q", str(root)], check=True)
+    return bundle
 
 
 def fit_carry(root: Path) -> subprocess.CompletedProcess:
-    env = {"PATH": "/usr/bin:/bin", "CARRY_LIMIT_MIB": "1"}
+    env = {"PATH": "/usr/bin:/bin", "CARRY_LIMIT_MIB": "1", "CARRY_SLACK_KIB": "0"}
     return subprocess.run(["bash", str(root / "scripts/device/fit-carry.sh")], capture_output=True, text=True, env=env)
 
 
-def test_fit_carry_halves_the_last_part_when_the_last_call_would_not_fit(tmp_path):
-    fake_checkout(tmp_path, part_kib=700, cache_kib=400)  # 700 + 410 KiB > 1 MiB; 350 + 410 fits
-    whole = (tmp_path / ".devwhl/p2/part.01").read_bytes()
+def staged(root: Path) -> list[list[str]]:
+    """The file names in .devwhl/p1, p2, ... in order."""
+    folders = sorted((root / ".devwhl").glob("p*"), key=lambda p: int(p.name[1:]))
+    return [sorted(f.name for f in folder.iterdir()) for folder in folders]
+
+
+def joined(root: Path) -> bytes:
+    """What install.sh's `cat /tmp/stage/part.*` gives once every call has copied its parts."""
+    parts = sorted((root / ".devwhl").glob("p*/part.*"), key=lambda p: p.name)
+    return b"".join(p.read_bytes() for p in parts)
+
+
+def carried_kib(root: Path, folder: str, last: bool) -> float:
+    """KiB one staging call carries: the checkout's tracked files, its folder, and for the last the artifacts."""
+    files = [root / "scripts/device/fit-carry.sh", root / ".gitignore", *(root / ".devwhl" / folder).iterdir()]
+    if last:
+        files += [root / "outputs/devcache/a.npz", root / "outputs/devkernels.tar.gz"]
+    return sum(f.stat().st_size for f in files) / 1024
+
+
+@pytest.mark.parametrize(
+    ("first_kib", "last_kib", "cache_kib", "layout"),
+    [
+        # the last part (700) does not fit beside the artifacts (410): one copy call takes everything
+        (100, 700, 400, [["part.000"], ["install.sh"]]),
+        # the first part is larger than any call: cut at the copy room, the rest rides with install.sh
+        (1100, 50, 100, [["part.000"], ["install.sh", "part.001"]]),
+    ],
+)
+def test_fit_carry_cuts_the_parts_again_until_every_call_fits(tmp_path, first_kib, last_kib, cache_kib, layout):
+    bundle = fake_checkout(tmp_path, first_kib, last_kib, cache_kib)
     r = fit_carry(tmp_path)
     assert r.returncode == 0, r.stderr
-    assert sorted(p.name for p in (tmp_path / ".devwhl/p2").iterdir()) == ["part.01a"]
-    assert sorted(p.name for p in (tmp_path / ".devwhl/p3").iterdir()) == ["install.sh", "part.01b"]
-    # the machine joins /tmp/stage/part.* in sorted order: the halves must give back the part
-    assert (tmp_path / ".devwhl/p2/part.01a").read_bytes() + (tmp_path / ".devwhl/p3/part.01b").read_bytes() == whole
+    assert staged(tmp_path) == layout
+    assert joined(tmp_path) == bundle  # byte for byte, in the order the machine joins them
+    folders = [f"p{i + 1}" for i in range(len(layout))]
+    for i, folder in enumerate(folders):
+        assert carried_kib(tmp_path, folder, last=i == len(folders) - 1) <= 1024
     calls = [line for line in r.stdout.splitlines() if "carry [" in line]
-    assert len(calls) == 3 and '".devwhl/p3","outputs/devcache"' in calls[-1]
-    again = fit_carry(tmp_path)  # fits now: nothing more is split
-    assert again.returncode == 0 and "halved" not in again.stdout
-    assert not (tmp_path / ".devwhl/p4").exists()
+    assert len(calls) == len(layout) and f'".devwhl/{folders[-1]}","outputs/devcache"' in calls[-1]
+    again = fit_carry(tmp_path)  # fits now: nothing is cut again
+    assert again.returncode == 0 and "cut" not in again.stdout
+    assert staged(tmp_path) == layout
 
 
-def test_fit_carry_leaves_a_fitting_part_alone_and_refuses_what_cannot_fit(tmp_path):
-    fake_checkout(tmp_path / "fits", part_kib=300, cache_kib=100)
+def test_fit_carry_leaves_fitting_parts_alone_and_refuses_what_cannot_fit(tmp_path):
+    fake_checkout(tmp_path / "fits", 100, 300, 100)
     r = fit_carry(tmp_path / "fits")
-    assert r.returncode == 0 and "halved" not in r.stdout
-    assert (tmp_path / "fits/.devwhl/p2/part.01").exists()
-    fake_checkout(tmp_path / "full", part_kib=300, cache_kib=900)  # the devcache alone nearly fills it
+    assert r.returncode == 0 and "cut" not in r.stdout
+    assert staged(tmp_path / "fits") == [["part.00"], ["install.sh", "part.01"]]
+    fake_checkout(tmp_path / "full", 100, 300, 1100)  # the devcache alone is over the limit
     r = fit_carry(tmp_path / "full")
     assert r.returncode == 1 and "outputs/devcache" in r.stderr
