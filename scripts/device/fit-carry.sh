@@ -35,7 +35,9 @@ if ! fits; then
   trap 'rm -rf "$work"' EXIT
   # install.sh runs `cat /tmp/stage/part.*`: folder by folder, sorted names within, is that order
   for f in "${folders[@]}"; do cat "$f"/part.*; done > "$work/bundle"
-  split -b "$copy_room" -d -a 3 "$work/bundle" "$work/part."  # uniform names keep the joined order
+  # cut 5 % under the room, so that the next few commits of results do not call for another cut; uniform
+  # names keep the joined order
+  split -b $((copy_room * 95 / 100)) -d -a 3 "$work/bundle" "$work/part."
   rm "$work/bundle"
   cp "$last/install.sh" "$work/"
   rm -rf "${folders[@]}"
