@@ -119,3 +119,37 @@ def test_fit_carry_leaves_fitting_parts_alone_and_refuses_what_cannot_fit(tmp_pa
     fake_checkout(tmp_path / "full", 100, 300, 1100)  # the devcache alone is over the limit
     r = fit_carry(tmp_path / "full")
     assert r.returncode == 1 and "outputs/devcache" in r.stderr
+
+
+COLLECT = TAGS.parent / "collect.sh"
+
+
+def fake_run(run: Path) -> None:
+    """A run directory as training leaves it: config, log, eval summaries and checkpoints."""
+    (run / "eval").mkdir(parents=True)
+    for name in ["config.yaml", "log.csv", "best.pt", "eval/best-eval.csv", "eval/best-eval.npz"]:
+        (run / name).write_text(name)
+
+
+def collected(dest: Path) -> set[str]:
+    return {str(p.relative_to(dest)) for p in dest.rglob("*") if p.is_file()}
+
+
+def test_collect_takes_a_device_calls_archive_or_a_run_directory(tmp_path):
+    call = tmp_path / "call"
+    fake_run(call / "outputs/runs/default/allegro/lidbox-0-100/ours/seed1")
+    subprocess.run(["tar", "czf", "runs.tar.gz", "outputs"], cwd=call, check=True)
+    (call / "gpu.txt").write_text("NVIDIA H100\n")
+    r = subprocess.run(["bash", str(COLLECT), str(call), str(tmp_path / "from-call")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    run = "ours-allegro-lidbox-0-100-seed1"
+    kept = {f"{run}/config.yaml", f"{run}/log.csv", f"{run}/eval/best-eval.csv", f"{run}/eval/best-eval.npz"}
+    assert collected(tmp_path / "from-call") == kept | {"gpu.txt"}  # no checkpoint
+    local = tmp_path / "outputs/runs/default/inspire/lidbox-0-100/objdex/seed0-slow"
+    fake_run(local)
+    r = subprocess.run(["bash", str(COLLECT), f"{local}/", str(tmp_path / "from-run")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    run = "objdex-inspire-lidbox-0-100-seed0-slow"
+    assert collected(tmp_path / "from-run") == {k.replace("ours-allegro-lidbox-0-100-seed1", run) for k in kept}
+    r = subprocess.run(["bash", str(COLLECT), str(tmp_path), str(tmp_path / "none")], capture_output=True, text=True)
+    assert r.returncode == 2 and "runs.tar.gz" in r.stderr and "config.yaml" in r.stderr
