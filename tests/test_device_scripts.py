@@ -61,9 +61,10 @@ def fake_checkout(root: Path, first_kib: int, last_kib: int, cache_kib: int) -> 
     return bundle
 
 
-def fit_carry(root: Path) -> subprocess.CompletedProcess:
+def fit_carry(root: Path, stdin: str = "") -> subprocess.CompletedProcess:
     env = {"PATH": "/usr/bin:/bin", "CARRY_LIMIT_MIB": "1", "CARRY_SLACK_KIB": "0"}
-    return subprocess.run(["bash", str(root / "scripts/device/fit-carry.sh")], capture_output=True, text=True, env=env)
+    script = str(root / "scripts/device/fit-carry.sh")
+    return subprocess.run(["bash", script], input=stdin, capture_output=True, text=True, env=env)
 
 
 def staged(root: Path) -> list[list[str]]:
@@ -109,6 +110,11 @@ def test_fit_carry_cuts_the_parts_again_until_every_call_fits(tmp_path, first_ki
     again = fit_carry(tmp_path)  # fits now: nothing is cut again
     assert again.returncode == 0 and "cut" not in again.stdout
     assert staged(tmp_path) == layout
+    # more results make it cut again, from a layout it made itself (a last folder may hold no part)
+    (tmp_path / "results.csv").write_bytes(b"r" * 400 * 1024)
+    grown = fit_carry(tmp_path, stdin="not a part")
+    assert grown.returncode == 0 and "cut" in grown.stdout, grown.stderr
+    assert joined(tmp_path) == bundle  # nothing from stdin, nothing lost
 
 
 def test_fit_carry_leaves_fitting_parts_alone_and_refuses_what_cannot_fit(tmp_path):
@@ -119,6 +125,10 @@ def test_fit_carry_leaves_fitting_parts_alone_and_refuses_what_cannot_fit(tmp_pa
     fake_checkout(tmp_path / "full", 100, 300, 1100)  # the devcache alone is over the limit
     r = fit_carry(tmp_path / "full")
     assert r.returncode == 1 and "outputs/devcache" in r.stderr
+    fake_checkout(tmp_path / "twice", 100, 300, 100)
+    (tmp_path / "twice/.devwhl/p2/part.01").rename(tmp_path / "twice/.devwhl/p2/part.00")
+    r = fit_carry(tmp_path / "twice")  # one name in two folders: one copy would overwrite the other
+    assert r.returncode == 2 and "part.00" in r.stderr
 
 
 COLLECT = TAGS.parent / "collect.sh"
@@ -153,3 +163,15 @@ def test_collect_takes_a_device_calls_archive_or_a_run_directory(tmp_path):
     assert collected(tmp_path / "from-run") == {k.replace("ours-allegro-lidbox-0-100-seed1", run) for k in kept}
     r = subprocess.run(["bash", str(COLLECT), str(tmp_path), str(tmp_path / "none")], capture_output=True, text=True)
     assert r.returncode == 2 and "runs.tar.gz" in r.stderr and "config.yaml" in r.stderr
+
+
+def test_collect_names_a_run_given_by_a_relative_path(tmp_path):
+    method = tmp_path / "outputs/runs/default/schunk/lidbox-0-300/ours"
+    fake_run(method / "seed1")
+    r = subprocess.run(["bash", str(COLLECT), "seed1//", str(tmp_path / "out")], cwd=method, capture_output=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "out/ours-schunk-lidbox-0-300-seed1/config.yaml").is_file()
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "elsewhere/config.yaml").write_text("x")  # a config, but not in a run directory
+    r = subprocess.run(["bash", str(COLLECT), str(tmp_path / "elsewhere"), str(tmp_path / "no")], capture_output=True)
+    assert r.returncode == 2 and b"not a run directory" in r.stderr

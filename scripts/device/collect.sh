@@ -7,9 +7,11 @@
 set -euo pipefail
 shopt -s nullglob
 [[ $# -eq 2 ]] || { echo "usage: collect.sh <folder with runs.tar.gz | run directory> <results/name>" >&2; exit 2; }
-src=${1%/}; dest=$2
+src=$1; dest=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 if [[ -f $src/config.yaml ]]; then
+  src=$(cd -- "$src" && pwd -P)  # whole, so that its last four names are the run's
+  [[ ${src##*/} == seed* ]] || { echo "collect.sh: $src is not a run directory (outputs/runs/<sweep>/<hand>/<clip>/<method>/seed<N>)" >&2; exit 2; }
   runs=("$src")
 else
   [[ -f $src/runs.tar.gz ]] || { echo "collect.sh: neither $src/runs.tar.gz (did the call finish?) nor $src/config.yaml (a run directory) found" >&2; exit 2; }
@@ -19,7 +21,8 @@ else
 fi
 mkdir -p "$dest"
 for run in "${runs[@]}"; do
-  IFS=/ read -r hand clip method seed <<< "$(echo "$run" | rev | cut -d/ -f1-4 | rev)"  # the path's last four
+  IFS=/ read -ra names <<< "$run"
+  hand=${names[-4]} clip=${names[-3]} method=${names[-2]} seed=${names[-1]}
   to="$dest/$method-$hand-$clip-$seed"
   mkdir -p "$to/eval"
   cp "$run/config.yaml" "$to/"

@@ -16,43 +16,57 @@ folders=(.devwhl/p*/)
 mapfile -t folders < <(printf '%s\n' "${folders[@]%/}" | sort -V)
 last=${folders[-1]}
 [[ -f $last/install.sh ]] || { echo "fit-carry.sh: $last/install.sh not found" >&2; exit 2; }
-bytes() { if (($#)); then du -cb "$@" 2>/dev/null | tail -n 1 | cut -f1; else echo 0; fi; }
+bytes() {  # total size of the paths that exist, 0 for none
+  local have=() x
+  for x in "$@"; do [[ -e $x ]] && have+=("$x"); done
+  if ((${#have[@]})); then du -cb "${have[@]}" | tail -n 1 | cut -f1; else echo 0; fi
+}
 # one du over the whole list: xargs could split it and leave only the last batch's total
 tree=$(git ls-files -co --exclude-standard -z | du -cb --files0-from=- 2>/dev/null | tail -n 1 | cut -f1)
 carried=$(bytes outputs/devcache outputs/devkernels.tar.gz)
-copy_room=$((limit - slack - tree))                                     # bytes of part a copy call may carry
-last_room=$((copy_room - carried - $(bytes "$last/install.sh")))      # and the last call
+copy_room=$((limit - slack - tree))                                 # bytes of part a copy call may carry
+last_room=$((copy_room - carried - $(bytes "$last/install.sh")))  # and the last call
 fits() {
   local f
   for f in "${folders[@]::${#folders[@]}-1}"; do (($(bytes "$f"/part.*) <= copy_room)) || return 1; done
   (($(bytes "$last"/part.*) <= last_room))
 }
+# the parts in the order the machine joins them: install.sh runs `cat /tmp/stage/part.*`, by name
+mapfile -t parts < <(for f in "${folders[@]}"; do for p in "$f"/part.*; do printf '%s\t%s\n' "${p##*/}" "$p"; done; done \
+  | LC_ALL=C sort | cut -f2)
+((${#parts[@]})) || { echo "fit-carry.sh: no part.* in .devwhl/p*/ (bash ../shared/device/stage-wheels.sh again)" >&2; exit 2; }
+dup=$(printf '%s\n' "${parts[@]##*/}" | sort | uniq -d | head -n 1)
+[[ -z $dup ]] || { echo "fit-carry.sh: two folders hold $dup; they would overwrite each other in /tmp/stage" >&2; exit 2; }
 if ! fits; then
   ((last_room > 0)) || { echo "fit-carry.sh: the working tree and outputs/devcache leave no room for the" \
     "wheels in the last call ($((tree / 1024)) + $((carried / 1024)) KiB of $((limit / 1024))); drop stale" \
     "keys from outputs/devcache (scripts/device/README.md)" >&2; exit 1; }
   work=$(mktemp -d .devwhl/recut.XXXX)
   trap 'rm -rf "$work"' EXIT
-  # install.sh runs `cat /tmp/stage/part.*`: folder by folder, sorted names within, is that order
-  for f in "${folders[@]}"; do cat "$f"/part.*; done > "$work/bundle"
+  mkdir "$work/new" "$work/old"
   # cut 5 % under the room, so that the next few commits of results do not call for another cut; uniform
   # names keep the joined order
-  split -b $((copy_room * 95 / 100)) -d -a 3 "$work/bundle" "$work/part."
-  rm "$work/bundle"
-  cp "$last/install.sh" "$work/"
-  rm -rf "${folders[@]}"
-  folders=(); i=0
-  for p in "$work"/part.*; do
-    i=$((i + 1)); mkdir -p ".devwhl/p$i"; mv "$p" ".devwhl/p$i/"; folders+=(".devwhl/p$i")
-  done
+  cat -- "${parts[@]}" | split -b $((copy_room * 95 / 100)) -d -a 3 - "$work/part."
+  i=0
+  for p in "$work"/part.*; do i=$((i + 1)); mkdir "$work/new/p$i"; mv "$p" "$work/new/p$i/"; done
   # the last call takes the final piece if it fits beside the artifacts, else only install.sh
-  if (($(bytes ".devwhl/p$i"/part.*) > last_room)); then i=$((i + 1)); mkdir -p ".devwhl/p$i"; folders+=(".devwhl/p$i"); fi
-  mv "$work/install.sh" ".devwhl/p$i/"
-  echo "fit-carry.sh: cut the wheels again into $i staging folders (a copy call has $((copy_room / 1024)) KiB of room, the last $((last_room / 1024)))"
+  (($(bytes "$work/new/p$i"/part.*) <= last_room)) || { i=$((i + 1)); mkdir "$work/new/p$i"; }
+  cp "$last/install.sh" "$work/new/p$i/"
+  # swap in the new folders; interrupted here, the pieces stay in $work rather than being lost
+  trap - EXIT
+  mv "${folders[@]}" "$work/old/" && mv "$work/new"/p* .devwhl/ && rm -rf "$work"
+  mapfile -t folders < <(printf '%s\n' .devwhl/p*/ | sed 's#/$##' | sort -V)
+  last=${folders[-1]}
+  fits || { echo "fit-carry.sh: the parts were cut again but a call is still over $mib MiB" >&2; exit 1; }
+  echo "fit-carry.sh: cut the wheels again into ${#folders[@]} staging folders (a copy call has $((copy_room / 1024)) KiB of room, the last $((last_room / 1024)))"
 fi
-need=$((tree + carried + $(bytes "${folders[-1]}")))
-echo "last staging call carries $((need / 1024)) KiB of $((limit / 1024))"
-for p in "${folders[@]::${#folders[@]}-1}"; do
-  echo "  mkdir -p /tmp/stage && cp $p/part.* /tmp/stage/            carry [\"$p\"]"
+largest=0
+for f in "${folders[@]::${#folders[@]}-1}"; do b=$(bytes "$f"); if ((b > largest)); then largest=$b; fi; done
+echo "copy calls carry up to $(((tree + largest) / 1024)) KiB, the last $(((tree + carried + $(bytes "$last")) / 1024)) KiB, of $((limit / 1024))"
+# the first call empties /tmp/stage: parts left there by an earlier cut would join in
+first="rm -rf /tmp/stage && mkdir -p /tmp/stage"
+for f in "${folders[@]::${#folders[@]}-1}"; do
+  echo "  $first && cp $f/part.* /tmp/stage/            carry [\"$f\"]"
+  first="mkdir -p /tmp/stage"
 done
-echo "  mkdir -p /tmp/stage && bash ${folders[-1]}/install.sh ...   carry [\"${folders[-1]}\",\"outputs/devcache\",\"outputs/devkernels.tar.gz\"]"
+echo "  $first && bash $last/install.sh ...   carry [\"$last\",\"outputs/devcache\",\"outputs/devkernels.tar.gz\"]"
