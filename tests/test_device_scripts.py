@@ -141,6 +141,10 @@ def fake_run(run: Path) -> None:
         (run / name).write_text(name)
 
 
+def collect(src: Path | str, dest: Path, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(["bash", str(COLLECT), str(src), str(dest)], cwd=cwd, capture_output=True, text=True)
+
+
 def collected(dest: Path) -> set[str]:
     return {str(p.relative_to(dest)) for p in dest.rglob("*") if p.is_file()}
 
@@ -150,28 +154,28 @@ def test_collect_takes_a_device_calls_archive_or_a_run_directory(tmp_path):
     fake_run(call / "outputs/runs/default/allegro/lidbox-0-100/ours/seed1")
     subprocess.run(["tar", "czf", "runs.tar.gz", "outputs"], cwd=call, check=True)
     (call / "gpu.txt").write_text("NVIDIA H100\n")
-    r = subprocess.run(["bash", str(COLLECT), str(call), str(tmp_path / "from-call")], capture_output=True, text=True)
+    r = collect(call, tmp_path / "from-call")
     assert r.returncode == 0, r.stderr
     run = "ours-allegro-lidbox-0-100-seed1"
     kept = {f"{run}/config.yaml", f"{run}/log.csv", f"{run}/eval/best-eval.csv", f"{run}/eval/best-eval.npz"}
     assert collected(tmp_path / "from-call") == kept | {"gpu.txt"}  # no checkpoint
     local = tmp_path / "outputs/runs/default/inspire/lidbox-0-100/objdex/seed0-slow"
     fake_run(local)
-    r = subprocess.run(["bash", str(COLLECT), f"{local}/", str(tmp_path / "from-run")], capture_output=True, text=True)
+    r = collect(f"{local}/", tmp_path / "from-run")
     assert r.returncode == 0, r.stderr
     run = "objdex-inspire-lidbox-0-100-seed0-slow"
     assert collected(tmp_path / "from-run") == {k.replace("ours-allegro-lidbox-0-100-seed1", run) for k in kept}
-    r = subprocess.run(["bash", str(COLLECT), str(tmp_path), str(tmp_path / "none")], capture_output=True, text=True)
+    r = collect(tmp_path, tmp_path / "none")
     assert r.returncode == 2 and "runs.tar.gz" in r.stderr and "config.yaml" in r.stderr
 
 
 def test_collect_names_a_run_given_by_a_relative_path(tmp_path):
     method = tmp_path / "outputs/runs/default/schunk/lidbox-0-300/ours"
     fake_run(method / "seed1")
-    r = subprocess.run(["bash", str(COLLECT), "seed1//", str(tmp_path / "out")], cwd=method, capture_output=True)
+    r = collect("seed1//", tmp_path / "out", cwd=method)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "out/ours-schunk-lidbox-0-300-seed1/config.yaml").is_file()
     (tmp_path / "elsewhere").mkdir()
     (tmp_path / "elsewhere/config.yaml").write_text("x")  # a config, but not in a run directory
-    r = subprocess.run(["bash", str(COLLECT), str(tmp_path / "elsewhere"), str(tmp_path / "no")], capture_output=True)
-    assert r.returncode == 2 and b"not a run directory" in r.stderr
+    r = collect(tmp_path / "elsewhere", tmp_path / "no")
+    assert r.returncode == 2 and "not a run directory" in r.stderr

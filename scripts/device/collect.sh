@@ -12,12 +12,13 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 if [[ -f $src/config.yaml ]]; then
   src=$(cd -- "$src" && pwd -P)  # whole, so that its last four names are the run's
   [[ ${src##*/} == seed* ]] || { echo "collect.sh: $src is not a run directory (outputs/runs/<sweep>/<hand>/<clip>/<method>/seed<N>)" >&2; exit 2; }
-  runs=("$src")
+  runs=("$src") notes=()
 else
   [[ -f $src/runs.tar.gz ]] || { echo "collect.sh: neither $src/runs.tar.gz (did the call finish?) nor $src/config.yaml (a run directory) found" >&2; exit 2; }
   tar xzf "$src/runs.tar.gz" -C "$tmp"
   runs=("$tmp"/outputs/runs/*/*/*/*/seed*)
   [[ ${#runs[@]} -gt 0 ]] || { echo "collect.sh: no runs in $src/runs.tar.gz" >&2; exit 1; }
+  notes=("$src"/*.txt)  # the call's gpu, build and solve notes
 fi
 mkdir -p "$dest"
 for run in "${runs[@]}"; do
@@ -29,5 +30,5 @@ for run in "${runs[@]}"; do
   [[ -f $run/log.csv ]] && cp "$run/log.csv" "$to/"  # kinematic replays train nothing, so log nothing
   for f in "$run"/eval/*-eval.csv "$run"/eval/*-eval.npz; do cp "$f" "$to/eval/"; done
 done
-[[ ${runs[0]} == "$src" ]] || for f in "$src"/*.txt; do cp "$f" "$dest/"; done
+for f in "${notes[@]}"; do cp "$f" "$dest/"; done
 echo "collected ${#runs[@]} runs into $dest"

@@ -2,19 +2,23 @@
 # Checks that every wheel-staging call fits the 64 MiB a device call carries, and cuts the parts again when
 # one does not. Each call carries the working tree (results included, which grow) beside its part of .devwhl;
 # the last also carries install.sh, outputs/devcache and outputs/devkernels.tar.gz. Re-cutting joins the
-# parts in the order install.sh joins them and cuts them as large as a copy call allows, one folder each;
-# the last call takes the final piece, or only install.sh when that piece does not fit beside the artifacts. Prints the staging calls to make. prepare.sh runs it
-# last. CARRY_LIMIT_MIB overrides the limit, CARRY_SLACK_KIB the room kept free in each call (tests).
+# parts in the order install.sh joins them and cuts them 5 % under what a copy call allows, one folder
+# each; the last call takes the final piece, or only install.sh when that piece does not fit beside the
+# artifacts. Prints the calls' sizes and the staging calls to make. prepare.sh runs it last.
+# CARRY_LIMIT_MIB overrides the limit, CARRY_SLACK_KIB the room kept free in each call (tests).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 mib=${CARRY_LIMIT_MIB:-64}
 limit=$((mib * 1024 * 1024))
 slack=$((${CARRY_SLACK_KIB:-1024} * 1024))  # the carry counts a little more than the files' bytes
 shopt -s nullglob
-folders=(.devwhl/p*/)
-[[ ${#folders[@]} -gt 0 ]] || { echo "fit-carry.sh: no .devwhl/p*/ (bash ../shared/device/stage-wheels.sh first)" >&2; exit 2; }
-mapfile -t folders < <(printf '%s\n' "${folders[@]%/}" | sort -V)
-last=${folders[-1]}
+list_folders() {  # .devwhl/p1, p2, ... in number order, into folders and last
+  local found=(.devwhl/p*/)
+  [[ ${#found[@]} -gt 0 ]] || { echo "fit-carry.sh: no .devwhl/p*/ (bash ../shared/device/stage-wheels.sh first)" >&2; exit 2; }
+  mapfile -t folders < <(printf '%s\n' "${found[@]%/}" | sort -V)
+  last=${folders[-1]}
+}
+list_folders
 [[ -f $last/install.sh ]] || { echo "fit-carry.sh: $last/install.sh not found" >&2; exit 2; }
 bytes() {  # total size of the paths that exist, 0 for none
   local have=() x
@@ -26,11 +30,12 @@ tree=$(git ls-files -co --exclude-standard -z | du -cb --files0-from=- 2>/dev/nu
 carried=$(bytes outputs/devcache outputs/devkernels.tar.gz)
 copy_room=$((limit - slack - tree))                                 # bytes of part a copy call may carry
 last_room=$((copy_room - carried - $(bytes "$last/install.sh")))  # and the last call
-fits() {
-  local f
-  for f in "${folders[@]::${#folders[@]}-1}"; do (($(bytes "$f"/part.*) <= copy_room)) || return 1; done
-  (($(bytes "$last"/part.*) <= last_room))
+largest_copy() {  # bytes of the largest folder a copy call carries
+  local f b largest=0
+  for f in "${folders[@]::${#folders[@]}-1}"; do b=$(bytes "$f"); if ((b > largest)); then largest=$b; fi; done
+  echo "$largest"
 }
+fits() { (($(largest_copy) <= copy_room && $(bytes "$last"/part.*) <= last_room)); }
 # the parts in the order the machine joins them: install.sh runs `cat /tmp/stage/part.*`, by name
 mapfile -t parts < <(for f in "${folders[@]}"; do for p in "$f"/part.*; do printf '%s\t%s\n' "${p##*/}" "$p"; done; done \
   | LC_ALL=C sort | cut -f2)
@@ -55,14 +60,11 @@ if ! fits; then
   # swap in the new folders; interrupted here, the pieces stay in $work rather than being lost
   trap - EXIT
   mv "${folders[@]}" "$work/old/" && mv "$work/new"/p* .devwhl/ && rm -rf "$work"
-  mapfile -t folders < <(printf '%s\n' .devwhl/p*/ | sed 's#/$##' | sort -V)
-  last=${folders[-1]}
+  list_folders
   fits || { echo "fit-carry.sh: the parts were cut again but a call is still over $mib MiB" >&2; exit 1; }
   echo "fit-carry.sh: cut the wheels again into ${#folders[@]} staging folders (a copy call has $((copy_room / 1024)) KiB of room, the last $((last_room / 1024)))"
 fi
-largest=0
-for f in "${folders[@]::${#folders[@]}-1}"; do b=$(bytes "$f"); if ((b > largest)); then largest=$b; fi; done
-echo "copy calls carry up to $(((tree + largest) / 1024)) KiB, the last $(((tree + carried + $(bytes "$last")) / 1024)) KiB, of $((limit / 1024))"
+echo "copy calls carry up to $(((tree + $(largest_copy)) / 1024)) KiB, the last $(((tree + carried + $(bytes "$last")) / 1024)) KiB, of $((limit / 1024))"
 # the first call empties /tmp/stage: parts left there by an earlier cut would join in
 first="rm -rf /tmp/stage && mkdir -p /tmp/stage"
 for f in "${folders[@]::${#folders[@]}-1}"; do
