@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import zipfile
+
 import numpy as np
 import pytest
 
@@ -36,6 +38,15 @@ def test_round_trip(tmp_path):
     for k, v in arrays.items():
         np.testing.assert_array_equal(art[k], v)
     assert not [p for p in tmp_path.iterdir() if p.name != "demo.npz"], "temp files left behind"
+
+
+def test_saved_compressed(tmp_path):
+    # results/ commits eval artifacts and every device call carries the tree, so their size counts
+    arrays = {k: np.zeros_like(v) for k, v in demo_arrays(T=200).items()}
+    path = artifacts.save(tmp_path / "demo.npz", "demo", arrays, PROV)
+    with zipfile.ZipFile(path) as z:
+        assert {i.compress_type for i in z.infolist()} == {zipfile.ZIP_DEFLATED}
+    assert path.stat().st_size < sum(v.nbytes for v in arrays.values()) / 10
 
 
 def test_provenance_key_tracks_config_and_inputs(tmp_path):
