@@ -61,8 +61,8 @@ def fake_checkout(root: Path, first_kib: int, last_kib: int, cache_kib: int) -> 
     return bundle
 
 
-def fit_carry(root: Path, stdin: str = "") -> subprocess.CompletedProcess:
-    env = {"PATH": "/usr/bin:/bin", "CARRY_LIMIT_MIB": "1", "CARRY_SLACK_KIB": "0"}
+def fit_carry(root: Path, stdin: str = "", **extra: str) -> subprocess.CompletedProcess:
+    env = {"PATH": "/usr/bin:/bin", "CARRY_LIMIT_MIB": "1", "CARRY_SLACK_KIB": "0", **extra}
     script = str(root / "scripts/device/fit-carry.sh")
     return subprocess.run(["bash", script], input=stdin, capture_output=True, text=True, env=env)
 
@@ -122,6 +122,12 @@ def test_fit_carry_leaves_fitting_parts_alone_and_refuses_what_cannot_fit(tmp_pa
     r = fit_carry(tmp_path / "fits")
     assert r.returncode == 0 and "cut" not in r.stdout
     assert staged(tmp_path / "fits") == [["part.00"], ["install.sh", "part.01"]]
+    bundle = joined(tmp_path / "fits")
+    r = fit_carry(tmp_path / "fits", CARRY_RECUT="1")  # asked to: 400 KiB now ride in one call
+    assert r.returncode == 0 and "cut" in r.stdout, r.stderr
+    assert staged(tmp_path / "fits") == [["install.sh", "part.000"]]
+    assert joined(tmp_path / "fits") == bundle
+    assert "rm -rf /tmp/stage && mkdir -p /tmp/stage && bash .devwhl/p1/install.sh" in r.stdout
     fake_checkout(tmp_path / "full", 100, 300, 1100)  # the devcache alone is over the limit
     r = fit_carry(tmp_path / "full")
     assert r.returncode == 1 and "outputs/devcache" in r.stderr

@@ -5,7 +5,8 @@
 # parts in the order install.sh joins them and cuts them 5 % under what a copy call allows, one folder
 # each; the last call takes the final piece, or only install.sh when that piece does not fit beside the
 # artifacts. Prints the calls' sizes and the staging calls to make. prepare.sh runs it last.
-# CARRY_LIMIT_MIB overrides the limit, CARRY_SLACK_KIB the room kept free in each call (tests).
+# CARRY_RECUT=1 cuts them again even when they fit, to the room there is now: fewer calls once the tree has
+# shrunk. CARRY_LIMIT_MIB overrides the limit, CARRY_SLACK_KIB the room kept free in each call (tests).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 mib=${CARRY_LIMIT_MIB:-64}
@@ -42,7 +43,7 @@ mapfile -t parts < <(for f in "${folders[@]}"; do for p in "$f"/part.*; do print
 ((${#parts[@]})) || { echo "fit-carry.sh: no part.* in .devwhl/p*/ (bash ../shared/device/stage-wheels.sh again)" >&2; exit 2; }
 dup=$(printf '%s\n' "${parts[@]##*/}" | sort | uniq -d | head -n 1)
 [[ -z $dup ]] || { echo "fit-carry.sh: two folders hold $dup; they would overwrite each other in /tmp/stage" >&2; exit 2; }
-if ! fits; then
+if [[ -n ${CARRY_RECUT:-} ]] || ! fits; then
   ((last_room > 0)) || { echo "fit-carry.sh: the working tree and outputs/devcache leave no room for the" \
     "wheels in the last call ($((tree / 1024)) + $((carried / 1024)) KiB of $((limit / 1024))); drop stale" \
     "keys from outputs/devcache (scripts/device/README.md)" >&2; exit 1; }
