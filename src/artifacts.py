@@ -286,7 +286,7 @@ def save(
     payload = {SCHEMA_ENTRY: np.array(canonical_json(header))}
     payload.update(arrays)
     with atomic_file(path, "wb") as f:
-        np.savez_compressed(f, **payload)  # results/ commits eval artifacts, whose episodes repeat much
+        np.savez_compressed(f, **payload)  # eval artifacts are committed; their deterministic episodes repeat
         f.flush()
         os.fsync(f.fileno())
     return path
