@@ -58,3 +58,20 @@ def test_runs_that_differ_only_in_their_tag_keep_apart(tmp_path):
             w.writeheader()
             w.writerow({k: r.get(k, "") for r in rows([(1.0, "0.5")]) for k in COLUMNS})
     assert sorted(load_runs(tmp_path)) == ["ours allegro c seed0", "ours allegro c seed0-early_task_0.5"]
+
+
+def test_gzipped_logs_of_results_folders_load_like_plain_ones(tmp_path):
+    import gzip
+
+    from src.eval.curves import load_runs
+
+    for name, opener in (("plain/log.csv", open), ("packed/log.csv.gz", gzip.open)):
+        (tmp_path / name).parent.mkdir()
+        with opener(tmp_path / name, "wt", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            w.writeheader()
+            for r in rows([(1.0, "0.40"), (2.5, "0.82")]):
+                w.writerow({k: r.get(k, "") for k in COLUMNS})
+    runs = load_runs(tmp_path)
+    assert sorted(runs) == ["packed", "plain"]
+    assert runs["packed"] == runs["plain"] and runs["packed"][-1]["add_auc"] == "0.82"

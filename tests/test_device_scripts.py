@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gzip
 import subprocess
 from pathlib import Path
 
@@ -163,8 +164,9 @@ def test_collect_takes_a_device_calls_archive_or_a_run_directory(tmp_path):
     r = collect(call, tmp_path / "from-call")
     assert r.returncode == 0, r.stderr
     run = "ours-allegro-lidbox-0-100-seed1"
-    kept = {f"{run}/config.yaml", f"{run}/log.csv", f"{run}/eval/best-eval.csv", f"{run}/eval/best-eval.npz"}
+    kept = {f"{run}/config.yaml", f"{run}/log.csv.gz", f"{run}/eval/best-eval.csv", f"{run}/eval/best-eval.npz"}
     assert collected(tmp_path / "from-call") == kept | {"gpu.txt"}  # no checkpoint
+    assert gzip.decompress((tmp_path / "from-call" / run / "log.csv.gz").read_bytes()) == b"log.csv"
     local = tmp_path / "outputs/runs/default/inspire/lidbox-0-100/objdex/seed0-slow"
     fake_run(local)
     r = collect(f"{local}/", tmp_path / "from-run")

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Bring runs into a results folder: collect.sh <folder a device call's files came to | run directory> <results/name>
-# Keeps each run's config.yaml, log.csv and eval summaries (no checkpoints, no exported policy), one
+# Keeps each run's config.yaml, log.csv (as log.csv.gz) and eval summaries (no checkpoints, no exported policy), one
 # folder per run named <method>-<hand>-<clip>-<seed dir>, plus a device call's text files (gpu, build,
 # solve). A run directory (outputs/runs/<sweep>/<hand>/<clip>/<method>/seed<N>, e.g. a CPU run) is
 # collected alone.
@@ -27,7 +27,9 @@ for run in "${runs[@]}"; do
   to="$dest/$method-$hand-$clip-$seed"
   mkdir -p "$to/eval"
   cp "$run/config.yaml" "$to/"
-  [[ -f $run/log.csv ]] && cp "$run/log.csv" "$to/"  # kinematic replays train nothing, so log nothing
+  # gzipped: the committed logs made 20 of the results' 24 MiB, which every device call carries (-n: no
+  # name or time in the header, so the same log gives the same bytes). Kinematic replays log nothing.
+  if [[ -f $run/log.csv ]]; then gzip -9nc "$run/log.csv" > "$to/log.csv.gz"; fi
   for f in "$run"/eval/*-eval.csv "$run"/eval/*-eval.npz; do cp "$f" "$to/eval/"; done
 done
 for f in "${notes[@]}"; do cp "$f" "$dest/"; done

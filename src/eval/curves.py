@@ -1,5 +1,6 @@
 """Entry `python -m src.eval.curves [dir]`: learning curves of every run under `dir` (default outputs/):
-mean task reward per step and ADD-AUC (when evaluated) against wall time, from each run's `log.csv`.
+mean task reward per step and ADD-AUC (when evaluated) against wall time, from each run's `log.csv`
+(or `log.csv.gz`, as results folders keep it).
 Wall time counts from the start of the training command, setup included (artifacts, kernel compiles;
 the log's `total_s`). Also the time-to-solve table: per run, the last ADD-AUC evaluated by 2, 4 and 8
 minutes and the first minute at which ADD-AUC reached 0.8 (`eval.solve_marks`, `eval.solve_bar`).
@@ -11,6 +12,7 @@ figure's path last."""
 from __future__ import annotations
 
 import csv
+import gzip
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
@@ -20,15 +22,15 @@ from src.entry import StageError, stage_main
 
 
 def load_runs(root: Path) -> dict[str, list[dict]]:
-    """Run label ('method hand clip seed') -> rows of its log.csv."""
+    """Run label ('method hand clip seed') -> rows of its log.csv or log.csv.gz."""
     runs = {}
-    for log in sorted(root.rglob("log.csv")):
+    for log in sorted([*root.rglob("log.csv"), *root.rglob("log.csv.gz")]):
         cfg_path = log.parent / "config.yaml"
         label = str(log.parent.relative_to(root))
         if cfg_path.is_file():
             c = OmegaConf.load(cfg_path)
             label = f"{c.method.name} {c.hand.name} {c.clip.name} seed{c.seed}{c.get('run', {}).get('tag', '')}"
-        with log.open(newline="") as f:
+        with gzip.open(log, "rt", newline="") if log.suffix == ".gz" else log.open(newline="") as f:
             rows = list(csv.DictReader(f))
         if rows:
             runs[label] = rows
