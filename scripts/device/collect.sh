@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Bring runs into a results folder: collect.sh <folder a device call's files came to | run directory> <results/name>
-# Keeps each run's config.yaml, log.csv (as log.csv.gz) and eval summaries (no checkpoints, no exported policy), one
-# folder per run named <method>-<hand>-<clip>-<seed dir>, plus a device call's text files (gpu, build,
-# solve). A run directory (outputs/runs/<sweep>/<hand>/<clip>/<method>/seed<N>, e.g. a CPU run) is
-# collected alone.
+# Keeps each run's config.yaml, log.csv (as log.csv.gz) and eval summaries (no checkpoints, no exported
+# policy), one folder per run named <method>-<hand>-<clip>-<seed dir>, plus a device call's text files
+# (gpu, build, solve). A run directory (outputs/runs/<sweep>/<hand>/<clip>/<method>/seed<N>, e.g. a CPU
+# run) is collected alone.
 set -euo pipefail
 shopt -s nullglob
 [[ $# -eq 2 ]] || { echo "usage: collect.sh <folder with runs.tar.gz | run directory> <results/name>" >&2; exit 2; }
