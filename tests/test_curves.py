@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import csv
+import gzip
+from pathlib import Path
 
 from conftest import run_module
 
@@ -13,6 +15,15 @@ from src.rl.logger import COLUMNS
 def rows(points: list[tuple[float, str]]) -> list[dict]:
     """(minutes since the command started, add_auc or '') -> log rows."""
     return [{"wall_s": str(60 * m - 30), "total_s": str(60 * m), "task": "0.5", "add_auc": a} for m, a in points]
+
+
+def write_log(path: Path, log: list[dict]) -> None:
+    """A log as training writes it (gzipped when `path` ends in .gz, as results folders keep it)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with gzip.open(path, "wt", newline="") if path.suffix == ".gz" else path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        w.writerows({k: r.get(k, "") for k in COLUMNS} for r in log)
 
 
 def test_time_to_solve_reads_the_last_evaluation_by_each_mark():
@@ -28,13 +39,7 @@ def test_time_to_solve_reads_the_last_evaluation_by_each_mark():
 
 
 def test_curves_entry_writes_the_table_and_the_figure(tmp_path):
-    run = tmp_path / "runs" / "a"
-    run.mkdir(parents=True)
-    with (run / "log.csv").open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
-        w.writeheader()
-        for r in rows([(1.0, "0.40"), (2.5, "0.82")]):
-            w.writerow({k: r.get(k, "") for k in COLUMNS})
+    write_log(tmp_path / "runs" / "a" / "log.csv", rows([(1.0, "0.40"), (2.5, "0.82")]))
     r = run_module("src.eval.curves", str(tmp_path))
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip().splitlines()[-1].endswith("figures/curves.png")
@@ -53,25 +58,15 @@ def test_runs_that_differ_only_in_their_tag_keep_apart(tmp_path):
         run.mkdir()
         cfg = {"method": {"name": "ours"}, "hand": {"name": "allegro"}, "clip": {"name": "c"}, "seed": 0}
         OmegaConf.save(OmegaConf.create({**cfg, "run": {"tag": tag}}), run / "config.yaml")
-        with (run / "log.csv").open("w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=COLUMNS)
-            w.writeheader()
-            w.writerow({k: r.get(k, "") for r in rows([(1.0, "0.5")]) for k in COLUMNS})
+        write_log(run / "log.csv", rows([(1.0, "0.5")]))
     assert sorted(load_runs(tmp_path)) == ["ours allegro c seed0", "ours allegro c seed0-early_task_0.5"]
 
 
 def test_gzipped_logs_of_results_folders_load_like_plain_ones(tmp_path):
-    import gzip
-
     from src.eval.curves import load_runs
 
-    for name, opener in (("plain/log.csv", open), ("packed/log.csv.gz", gzip.open)):
-        (tmp_path / name).parent.mkdir()
-        with opener(tmp_path / name, "wt", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=COLUMNS)
-            w.writeheader()
-            for r in rows([(1.0, "0.40"), (2.5, "0.82")]):
-                w.writerow({k: r.get(k, "") for k in COLUMNS})
+    for name in ("plain/log.csv", "packed/log.csv.gz"):
+        write_log(tmp_path / name, rows([(1.0, "0.40"), (2.5, "0.82")]))
     runs = load_runs(tmp_path)
     assert sorted(runs) == ["packed", "plain"]
     assert runs["packed"] == runs["plain"] and runs["packed"][-1]["add_auc"] == "0.82"

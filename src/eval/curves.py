@@ -24,7 +24,7 @@ from src.entry import StageError, stage_main
 def load_runs(root: Path) -> dict[str, list[dict]]:
     """Run label ('method hand clip seed') -> rows of its log.csv or log.csv.gz."""
     runs = {}
-    for log in sorted([*root.rglob("log.csv"), *root.rglob("log.csv.gz")]):
+    for log in sorted(p for p in root.rglob("log.csv*") if p.name in ("log.csv", "log.csv.gz")):
         cfg_path = log.parent / "config.yaml"
         label = str(log.parent.relative_to(root))
         if cfg_path.is_file():
