@@ -101,7 +101,7 @@ def main(cfg: DictConfig) -> Path:
     root = Path(str(cfg.eval.sweep_dir)) if cfg.eval.sweep_dir else Path(cfg.paths.outputs)
     runs = load_runs(root)
     if not runs:
-        raise StageError(f"{root}: no run with a log.csv below it")
+        raise StageError(f"{root}: no run with a log.csv or log.csv.gz below it")
     marks = tuple(float(m) for m in cfg.eval.solve_marks)
     startup = float(cfg.eval.get("startup_s") or 0.0)
     table = solve_table(runs, marks, float(cfg.eval.solve_bar), startup)
