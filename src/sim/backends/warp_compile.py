@@ -96,7 +96,12 @@ def _recording(
 
     def get_device(ident=None):
         d = real_get_device(ident)
-        return _AsCuda(d, target) if target is not None and d == device else d
+        # Warp's own calls (array constructors since warp 1.20) must get the real device: an array on the
+        # stand-in would take CUDA paths, e.g. `wp.copy` asking it for a stream
+        caller = sys._getframe(1).f_globals.get("__name__", "")
+        if target is None or d != device or caller == "warp" or caller.startswith("warp."):
+            return d
+        return _AsCuda(d, target)
 
     def suggested_block_size(kernel, device=None) -> tuple[int, int]:
         # the real query loads the module at its default block size, so that variant is needed too; the
