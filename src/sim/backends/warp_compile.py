@@ -99,7 +99,7 @@ def _recording(
         # Warp's own calls (array constructors since warp 1.20) must get the real device: an array on the
         # stand-in would take CUDA paths, e.g. `wp.copy` asking it for a stream
         caller = sys._getframe(1).f_globals.get("__name__", "")
-        if target is None or d != device or caller == "warp" or caller.startswith("warp."):
+        if d != device or caller == "warp" or caller.startswith("warp."):  # installed only with a target
             return d
         return _AsCuda(d, target)
 
