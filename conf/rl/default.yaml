@@ -1,7 +1,8 @@
 # PPO (src/rl/ppo.py) with the reference's network and losses; sizes follow the machine:
 # ${if_cuda:<gpu>,<cpu>} resolves to the first value when CUDA is visible.
 name: default
-num_envs: ${if_cuda:8192,32}
+num_envs: ${if_cuda:16384,32}  # on the GPU 16384 learned faster than 8192 (README: "Worlds, horizon and
+                               # minibatches")
 horizon: 16                  # steps per world per iteration (reference)
 max_iterations: ${if_cuda:2000,1000}
 max_minutes: ${if_cuda:60,10}  # wall-clock budget; training stops at whichever comes first
