@@ -23,6 +23,7 @@ from omegaconf import DictConfig
 
 from src.artifacts import ArtifactError
 from src.data.clips import parse_clip
+from src.settings import SettingsError
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 FILE_GROUPS = ("hand", "method", "sim", "rl", "eval", "logger")
@@ -80,7 +81,7 @@ def stage_main(
             logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="[%(name)s] %(message)s", force=True)
             try:
                 out = task(cfg)
-            except (StageError, ArtifactError) as e:
+            except (StageError, ArtifactError, SettingsError) as e:
                 if _in_multirun():
                     raise
                 code = 3 if isinstance(e, NotBuiltError) else 2

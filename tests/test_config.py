@@ -33,15 +33,41 @@ def test_defaults_and_overrides(compose):
 
 
 def test_method_settings_take_precedence_over_env(compose):
-    from src.rl.env import env_settings
+    from src.rl.setup import env_settings
 
-    ours = env_settings(compose("method=ours"))["terminations"]
-    assert (ours["early_task"], ours["max_object_error"], ours["max_keypoint_error"]) == (0.5, 0.05, 0.08)
-    assert env_settings(compose("method=maniptrans"))["terminations"]["early_task"] == 0.0
-    off = env_settings(compose("method=task_aux", "env.terminations.max_keypoint_error=0"))["terminations"]
-    assert off["max_keypoint_error"] == 0.0 and off["early_task"] == 0.5
+    ours = env_settings(compose("method=ours"))
+    t = ours["terminations"]
+    assert (t["early_task"], t["max_object_error"], t["max_keypoint_error"]) == (0.6, 0.0, 0.0)  # reference
+    assert ours["virtual_controller"]["kind"] == "pd" and ours["rewards"]["mask_zero_contact"] is True
+    weld = env_settings(compose("method=ours_weld"))  # the former `ours`, a named preset
+    assert weld["virtual_controller"]["kind"] == "weld" and weld["rewards"]["mask_zero_contact"] is False
+    assert (weld["terminations"]["max_object_error"], weld["terminations"]["early_task"]) == (0.05, 0.5)
+    off = env_settings(compose("method=task_aux", "env.terminations.max_keypoint_error=0.1"))["terminations"]
+    assert off["max_keypoint_error"] == 0.1 and off["early_task"] == 0.6
     objdex = env_settings(compose("method=objdex"))["rewards"]
     assert objdex["weights"]["imitation"] == 0.0 and objdex["task_betas"] == [1.0, 20.0, 5.0]
+
+
+def test_every_method_builds_its_settings(compose):
+    from src.rl.setup import env_settings, ppo_config, reward_config, termination_config
+    from src.rl.train import make_curriculum
+
+    for method in group_options("method"):
+        cfg = compose(f"method={method}")
+        e = env_settings(cfg)
+        reward_config(e), termination_config(e, 0.95), ppo_config(cfg.rl)
+        c = make_curriculum(cfg.method, 1000, 99)
+        assert (c is None) == (method in ("task_aux", "objdex", "kinematic")), method
+
+
+def test_unknown_settings_are_refused_by_name(compose):
+    from src.rl.setup import env_settings, ppo_config, reward_config
+    from src.settings import SettingsError
+
+    with pytest.raises(SettingsError, match="rl.ppo.minibatchez is not a setting"):
+        ppo_config(compose("+rl.ppo.minibatchez=3").rl)
+    with pytest.raises(SettingsError, match="env.rewards.beta is not a setting"):
+        reward_config(env_settings(compose("+env.rewards.beta=3")))
 
 
 def test_sim_presets_inherit(compose):

@@ -1,126 +1,165 @@
-"""The virtual-controller curriculum decays on progress, holds without it; the ManipTrans schedules."""
+"""The reference's curriculum: epoch-gated decays on reward deques and episode lengths, per-world sampling,
+the dial-back and the hard stop; epoch counts scaling with the budget; the ManipTrans schedules."""
 
 from __future__ import annotations
 
 import pytest
 import torch
 
-from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum, exp_schedule
+from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum, exp_schedule, scaled
+
+REFERENCE = dict(  # conf/method/ours.yaml
+    kp_init=80.0,
+    kv_init=5.0,
+    force_init=50.0,
+    decay=(0.9, 0.9, 1.0),
+    lower=(0.8, 0.8, 1.0),
+    thresholds={"task": 0.6, "imitation": 0.01, "bc": 0.01, "contact": 0.01},
+    window=30,
+    wait=100,
+    gap=40,
+    length_slack=2,
+    zero_kp=0.05,
+    zero_force=0.01,
+    zero_lower_kp=0.1,
+    dialback_length=80,
+    dialback_wait=500,
+    dialback_kp=0.98,
+    zero_epochs=1000,
+    timing_epochs=5000,
+    pace=False,
+    max_epochs=5000,
+    episode_steps=99,
+)
 
 
 def make(**kw) -> VirtualControllerCurriculum:
-    base = dict(
-        kp_init=400.0,
-        kv_init=40.0,
-        decay_kp=0.5,
-        decay_kv=0.8,
-        window=4,
-        wait=2,
-        gap=3,
-        thresholds={"task": 0.6, "contact": 0.1},
-        hard_stop=1.0,
-    )
-    base.update(kw)
-    return VirtualControllerCurriculum(**base)
+    return VirtualControllerCurriculum(**{**REFERENCE, **kw})
 
 
-def feed(c, task, contact=0.5, length=100, n=4, clip_len=100):
-    c.record({"task": torch.full((n,), task), "contact": torch.full((n,), contact)}, torch.full((n,), length), clip_len)
+def feed(c, task=0.9, aux=0.5, length=99, events=30):
+    """`events` reset events whose episodes had these per-step rewards and lengths."""
+    full = lambda v: torch.full((events,), float(v))  # noqa: E731
+    c.record({"task": full(task), "imitation": full(aux), "bc": full(aux), "contact": full(aux)}, full(length))
 
 
-def test_decays_when_thresholds_pass():
+def run(c, epochs, start=0, **episodes):
+    changes = []
+    for e in range(start, start + epochs):
+        feed(c, **episodes)
+        if c.update(e):
+            changes.append(e)
+    return changes
+
+
+def test_decays_wait_100_epochs_then_come_every_40_when_every_gate_passes():
     c = make()
-    changes, gains = [], []
-    for it in range(20):
-        feed(c, task=0.9)
-        changes.append(c.update(it))
-        gains.append((c.kp, c.kv))
-    assert changes[:2] == [False, False]  # wait
-    assert changes[2] is True and gains[2] == (200.0, 32.0)
-    assert changes[3:5] == [False, False]  # gap and refilled window
-    assert c.decays >= 4
+    changes = run(c, 300)
+    assert changes == [100, 140, 180, 220, 260]
+    assert c.upper == pytest.approx([80 * 0.9**5, 5 * 0.9**5, 50.0])  # the force limit does not fall
+    assert c.lower_gains == pytest.approx([0.8 * 80 * 0.9**5, 0.8 * 5 * 0.9**5, 50.0])
 
 
-def test_holds_when_a_threshold_fails():
+@pytest.mark.parametrize(
+    "episodes",
+    [
+        {"task": 0.59},  # task deque under 0.6
+        {"aux": 0.009},  # imitation, BC and contact under 0.01
+        {"length": 96},  # episodes end 3 steps early: under T - 2
+    ],
+)
+def test_no_decay_when_a_gate_fails(episodes):
     c = make()
-    for it in range(30):
-        feed(c, task=0.5)  # task below 0.6
-        assert not c.update(it)
-    c2 = make()
-    for it in range(30):
-        feed(c2, task=0.9, contact=0.05)  # contact below its threshold
-        assert not c2.update(it)
-    c3 = make()
-    for it in range(30):
-        feed(c3, task=0.9, length=50)  # episodes terminate half way
-        assert not c3.update(it)
-    assert c.kp == c2.kp == c3.kp == 400.0
+    assert run(c, 400, **episodes) == []
+    assert c.upper == [80.0, 5.0, 50.0]
 
 
-def test_floor_and_hard_stop_zero_the_gains():
-    c = make(floor=0.2)
-    it = 0
-    while c.active and it < 200:
-        feed(c, task=0.9)
-        c.update(it)
-        it += 1
-    assert c.kp == 0.0 and c.kv == 0.0 and c.decays == 3  # 400 -> 200 -> 100 -> 50 < 80
-    h = make(hard_stop=0.5)
-    for it in range(5):
-        feed(h, task=0.1)
-        h.update(it, progress=it / 10)
-    assert h.kp == 400.0
-    h.update(7, progress=0.5)
-    assert h.kp == 0.0
+def test_deques_must_be_full_again_after_a_change():
+    c = make(gap=1, wait=0)
+    feed(c)
+    assert c.update(1)  # a decay clears the deques
+    feed(c, events=29)
+    assert not c.update(2)  # 29 of 30 entries
+    feed(c, events=1)
+    assert c.update(3)
 
 
-def test_pace_keeps_decays_on_schedule_without_progress():
-    # floor 0.12 with decay 0.5: 3.06 decays to the floor, one due every 0.327 of hard_stop
-    c = make(floor=0.12, hard_stop=1.0, pace=True)
-    kps = []
-    for it in range(10):
-        feed(c, task=0.1)  # never good enough for a gated decay
-        c.update(it, progress=it / 10)
-        kps.append(c.kp)
-    assert kps[:4] == [400.0] * 4  # progress up to 0.3: on pace with no decay
-    assert kps[4:7] == [200.0] * 3 and kps[7:] == [100.0] * 3
-    assert c.decays == 2 and c.active
-    c.update(10, progress=1.0)
-    assert c.kp == 0.0
-    slow = make(floor=0.12, hard_stop=1.0)  # without pace the same run holds, then drops at the hard stop
-    for it in range(10):
-        feed(slow, task=0.1)
-        slow.update(it, progress=it / 10)
-    assert slow.kp == 400.0
+def test_zero_below_the_floor_and_zero_lower_bounds():
+    c = make(kp_init=0.055, wait=0, gap=1)
+    run(c, 2)
+    assert c.decays == 1 and c.upper == [0.0, 0.0, 0.0] and not c.active  # 0.0495 < 0.05
+    d = make(kp_init=0.12, wait=0, gap=1)
+    run(d, 2)
+    assert d.upper[0] == pytest.approx(0.108) and d.lower_gains == [0.0, 0.0, 0.0]  # lower 0.0864 < 0.1
 
 
-def test_sampled_gains_and_state_round_trip():
-    c = make(lower_ratio=0.8)
+def test_hard_stop_at_max_epochs_minus_zero_epochs():
+    c = make()
+    assert run(c, 11, start=3990, task=0.1) == [4000]
+    assert not c.active and c.settled(4000)
+    g = c.sample(4, torch.device("cpu"))
+    assert (g.kp == 0).all() and (g.kv == 0).all() and (g.force == 0).all()
+
+
+def test_dial_back_after_500_epochs_of_short_episodes():
+    c = make()
+    run(c, 101)  # the first decay at epoch 100
+    assert c.decays == 1
+    assert run(c, 499, start=101, length=50) == []  # 499 epochs since the change
+    assert run(c, 2, start=600, length=50) == [601]  # more than 500
+    assert c.dialbacks == 1 and c.upper == pytest.approx([80 * 0.98, 5.0, 50.0])
+    long = make()
+    run(long, 101)
+    assert run(long, 600, start=101, length=85, task=0.1) == []  # long enough episodes: no dial-back
+
+
+def test_epoch_counts_scale_with_the_budget():
+    c = make(max_epochs=1000)
+    assert (c.wait_epochs, c.gap_epochs, c.dialback_epochs, c.zero_epoch) == (20, 8, 100, 800)
+    assert run(c, 40) == [20, 28, 36]
+    assert scaled(1000, 5000, 0) == 1000
+
+
+def test_sampled_gains_per_world_and_dof():
+    c = make()
     g = c.sample(1000, torch.device("cpu"), torch.Generator().manual_seed(0))
-    assert g.kp.shape == (1000, 7) and g.kp.min() >= 320.0 and g.kp.max() <= 400.0
+    assert g.kp.shape == (1000, 7) and 64.0 <= g.kp.min() and g.kp.max() <= 80.0
+    assert 4.0 <= g.kv.min() and g.kv.max() <= 5.0 and (g.force == 50.0).all()
+    assert g.kp.std(0).min() > 3.0  # each DoF of each world draws its own
     assert torch.all(g.strength == 1.0)
-    feed(c, task=0.9)
+
+
+def test_pace_decays_on_an_even_schedule_without_progress():
+    # kp 80 -> 0.05 at 0.9 per decay needs 70 decays by the hard stop at epoch 4000: one per 57 epochs
+    c = make(pace=True)
+    run(c, 4000, task=0.1)
+    assert 69 <= c.decays <= 70
+
+
+def test_state_round_trip():
+    c = make()
+    run(c, 150)
     d = make()
     d.load_state_dict(c.state_dict())
-    assert d.state_dict() == c.state_dict()
+    assert d.state_dict() == c.state_dict() and d.log() == c.log()
 
 
-def test_maniptrans_schedule():
-    s = ManipTransSchedule(final=0.8, interval=0.2)
-    v0, v_end = s.values(0.0), s.values(1.0)
+def test_log_reports_gains_and_gates():
+    c = make()
+    feed(c, task=0.7, aux=0.02, length=98)
+    row = c.log()
+    assert (row["kp"], row["kv"], row["force"], row["decays"]) == (80.0, 5.0, 50.0, 0.0)
+    assert row["gate_task"] == pytest.approx(0.7) and row["gate_length"] == pytest.approx(98)
+
+
+def test_maniptrans_schedule_in_epochs():
+    s = ManipTransSchedule(500, 1000, 5000, (9.81, 0.005), (4.0, 1.0), (0.1, 0.05), (0.1, 0.03), (1.57, 0.52), 5000)
+    v0, v_end = s.values(0), s.values(5000)
     assert v0["gravity"] == pytest.approx(0.0) and v_end["gravity"] == pytest.approx(9.805)
     assert v0["friction"] == 4.0 and v_end["friction"] == pytest.approx(1.0)
-    assert s.values(0.39)["friction"] == pytest.approx(4.0 * 0.25**0.25)
-    assert s.update(0, 0.0) and not s.update(1, 0.1) and s.update(2, 0.2)
-    assert exp_schedule(1.0, 0.01, 1.0, 0.1, 1.0) == pytest.approx(0.01)
-
-
-def test_settled_only_on_the_final_task():
-    # best checkpoints are tracked only then: episodes under ManipTrans's easier physics score higher
-    # (a CPU run kept a best.pt from friction 1.8, which scored 0.40 ADD-AUC at friction 1, its last 0.8)
-    s = ManipTransSchedule(final=0.7, interval=0.1)
-    assert not s.settled(0.0) and not s.settled(0.69) and s.settled(0.7) and s.settled(1.0)
-    c = make(hard_stop=0.5)
-    assert not c.settled(0.0)
-    c.update(0, 0.6)  # past the hard stop: gains zero
-    assert not c.active and c.settled(0.6)
+    assert s.values(1999)["friction"] == pytest.approx(4.0 * 0.25 ** (3 / 8))  # step 3 of 8
+    assert s.update(0) and not s.update(499) and s.update(500)
+    assert not s.settled(3999) and s.settled(4000)
+    short = ManipTransSchedule(500, 1000, 5000, (9.81, 0.005), (4.0, 1.0), (0.1, 0.05), (0.1, 0.03), (1.57, 0.52), 1000)
+    assert (short.interval, short.final) == (100, 800)
+    assert exp_schedule(1.0, 0.01, 1000, 100, 1000) == pytest.approx(0.01)

@@ -1,8 +1,7 @@
-"""The batched environment on the CPU backend: virtual controllers, resets, NaN handling, warp agreement."""
+"""The batched environment, with the rewards, terminations and controller of the composed config, on a test
+box: the controller leaves the object's weight to the hands, resets, the early reset, NaN handling, Warp."""
 
 from __future__ import annotations
-
-import math
 
 import pytest
 import torch
@@ -10,14 +9,17 @@ from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget,
 
 from src import artifacts
 from src.rl.actions import ActionMap
-from src.rl.curriculum import Gains
-from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig, compile_scene, first_frame_qpos
+from src.rl.env import BimanualEnv
+from src.rl.setup import env_settings, first_frame_qpos, reward_config, termination_config
 from src.rl.task import TaskData
 from src.sim.backends import make_backend
 from src.sim.handmodel import load_hand
+from src.sim.virtual_controller import Gains
+from src.sim.world import compile_scene
 
 T = 60
-WEIGHTS = {"task": 1.0, "imitation": 0.3, "bc": 0.3, "contact": 3.0, "action": 0.01, "force": 0.1}
+BOX_MASS = 0.35  # kg, tests/fabricate.py BOX_XML
+HELD_UP = dict(lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)  # the demo holds the box 10 cm above the support
 
 
 @pytest.fixture(scope="module")
@@ -45,13 +47,25 @@ def load_clip(world, **traj):
 
 
 def make_env(world, B=8, backend="cpu", **traj):
-    hand, model = world["hand"], world["model"]
+    """The environment as `make_env(cfg)` builds it, on the test box and a fabricated demo."""
+    hand, model, cfg = world["hand"], world["model"], world["cfg"]
     demo, ret = load_clip(world, **traj)
     con = artifacts.load(empty_contacts(world["tmp"] / "con.npz", hand, T), "contacts")
     be = make_backend(model, B, backend, substeps=2)
     task = TaskData.from_artifacts(demo, ret, con, hand, 1 / 60, be.device)
+    e = env_settings(cfg)
     actions = ActionMap.build(hand, task.q_ref_act, "hybrid", 0.1, 1.0, (0.2, 0.5))
-    return BimanualEnv(be, world["layout"], hand, task, actions, RewardConfig(WEIGHTS), TerminationConfig())
+    terms = termination_config(e, SUPPORT_TOP)
+    return BimanualEnv(be, world["layout"], hand, task, actions, reward_config(e), terms)
+
+
+def gains(B, kp=80.0, kv=5.0, force=50.0):
+    full = lambda v: torch.full((B, 7), float(v))  # noqa: E731
+    return Gains(full(kp), full(kv), full(force), torch.ones(B, 1))
+
+
+def zeros(env):
+    return torch.zeros(env.num_envs, env.act_dim)
 
 
 def test_warp_worlds_start_in_the_first_frame(world):
@@ -74,47 +88,62 @@ def test_warp_worlds_start_in_the_first_frame(world):
     assert (model.qpos0 == ref).all()  # hinge and slide joints measure from qpos0: it must stay as compiled
 
 
-def gains(B, kp):
-    return Gains(torch.full((B, 7), kp), torch.full((B, 7), 2 * math.sqrt(kp)), torch.full((B, 1), kp / 400.0))
+def test_the_controller_leaves_the_weight_to_the_hands(world):
+    # the demo holds the box 10 cm up; the hands (at rest, far away) do not touch it: at the reference's
+    # gains it hangs m g / kp = 4.3 cm under the demo, so the task reward is exp(-10 * 0.043) = 0.65
+    env = make_env(world, **HELD_UP)
+    env.set_gains(gains(env.num_envs))
+    infos = [env.step(zeros(env))[3] for _ in range(40)]
+    sag = BOX_MASS * 9.81 / 80.0
+    err = infos[-1]["err_pos"]
+    assert torch.allclose(err, torch.full_like(err, sag), rtol=0.1), err
+    assert torch.allclose(infos[-1]["task"], torch.full_like(err, 0.65), atol=0.05)
+    # the lid and the yaw follow the demo nearly rigidly: kv w / kp (1/16 s) behind its turning rates w
+    rate = env.task.obj_vel[40]  # (7,) the rates at the target frame of the next step
+    assert infos[-1]["err_hinge"][0] == pytest.approx(5 / 80 * rate[6].abs(), rel=0.25)
+    assert infos[-1]["err_rot"][0] == pytest.approx(5 / 80 * rate[3:6].norm(), rel=0.25)
+    assert not any(i["failed"].any() for i in infos)
 
 
-def test_high_gains_track_the_demo(world):
-    env = make_env(world)
-    env.set_gains(gains(env.num_envs, 400.0))
-    task = []
-    for _ in range(T - 1):
-        _, reward, done, info = env.step(torch.zeros(env.num_envs, env.act_dim))
-        task.append(info["task"])
-    task = torch.stack(task)
-    assert task.mean() > 0.9 and task.min() > 0.85
-    assert done.all() and not info["failed"].any()  # the clip ended, nothing failed
-
-
-def test_zero_gains_object_falls(world):
-    env = make_env(world, lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)  # demo holds it 10 cm up
-    env.set_gains(gains(env.num_envs, 0.0))
+def test_zero_gains_let_the_object_fall(world):
+    env = make_env(world, **HELD_UP)
+    env.set_gains(Gains.zeros(env.num_envs))
     z0 = env.read().obj[:, 2].clone()
     for _ in range(30):
-        env.step(torch.zeros(env.num_envs, env.act_dim))
+        env.step(zeros(env), auto_reset=False)
     dz = z0 - env.read().obj[:, 2]
     assert (dz > 0.08).all(), dz  # fell onto the support
-    env.set_gains(gains(env.num_envs, 400.0))
-    env.reset(torch.ones(env.num_envs, dtype=torch.bool))
-    for _ in range(30):
-        env.step(torch.zeros(env.num_envs, env.act_dim))
-    assert ((env.read().obj[:, 2] - z0).abs() < 0.01).all()  # held in the air
 
 
-def test_error_terminations_end_a_straying_episode(world):
-    # the demo holds the object 10 cm up; with the controller off it falls back onto the support
-    env = make_env(world, lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)
-    env.set_gains(gains(env.num_envs, 0.0))
-    zeros = torch.zeros(env.num_envs, env.act_dim)
-    failed = [env.step(zeros)[3]["failed"].any().item() for _ in range(30)]
-    assert not any(failed)  # no error limit: falling onto the support ends nothing
-    env.terminations = TerminationConfig(max_errors=(0.0, 0.05, 0.0))
+def test_early_reset_counts_steps_since_the_reset(world):
+    # the box falls 10 cm onto the support (the task reward drops to exp(-10 * 0.1) = 0.37 per step, under 0.6)
+    env = make_env(world, **HELD_UP)
+    env.set_gains(Gains.zeros(env.num_envs))
+    start = torch.tensor([0, 0, 20, 20, 30, 30, 35, 35])  # worlds started mid-clip, as the stagger does
+    env.reset(torch.ones(env.num_envs, dtype=torch.bool), start)
+    ended, task_sum = torch.full((env.num_envs,), -1), torch.zeros(env.num_envs)
+    for k in range(1, 24):
+        info = env.step(zeros(env), auto_reset=False)[3]
+        task_sum += info["task"]
+        new = (ended < 0) & info["failed"]
+        # it ends when the summed task reward of the steps since its reset falls under 0.6 x (5, 10, ...)
+        assert (task_sum[new] < 0.6 * (k // 5) * 5).all()
+        ended = torch.where(new, k, ended)
+    assert (ended > 5).all() and (ended < 24).all(), ended  # no world ends at its first check by its frame
+    assert ended.max() - ended.min() <= 5
+
+
+def test_error_limits_are_off_by_default_and_end_a_straying_episode_when_set(world):
+    import dataclasses
+
+    env = make_env(world, **HELD_UP)
+    env.terminations = dataclasses.replace(env.terminations, early_task=0.0)
+    env.set_gains(Gains.zeros(env.num_envs))
+    failed = [env.step(zeros(env))[3]["failed"].any().item() for _ in range(30)]
+    assert not any(failed)  # falling onto the support ends nothing
+    env.terminations = dataclasses.replace(env.terminations, max_errors=(0.0, 0.05, 0.0))
     env.reset(torch.ones(env.num_envs, dtype=torch.bool))
-    infos = [env.step(zeros, auto_reset=False)[3] for _ in range(30)]
+    infos = [env.step(zeros(env), auto_reset=False)[3] for _ in range(30)]
     first = next(i for i, info in enumerate(infos) if info["failed"].all())  # every world ends early
     assert first < 29 and (infos[first]["err_pos"] > 0.05).all()
     assert not infos[first - 1]["failed"].any() and (infos[first - 1]["err_pos"] <= 0.05).all()
@@ -133,17 +162,27 @@ def test_reset_subset_leaves_others_untouched(world):
     assert torch.equal(after[~mask], before[~mask]) and torch.equal(env.t[~mask], t_before[~mask])
     init = env._init_qpos[0].to(after.dtype)
     assert torch.allclose(after[mask], init.expand(int(mask.sum()), -1)) and (env.t[mask] == 0).all()
+    assert (env.steps[mask] == 0).all() and (env.steps[~mask] == 5).all()
 
 
 def test_nan_world_is_reset_and_counted(world):
     env = make_env(world)
-    env.step(torch.zeros(env.num_envs, env.act_dim))
+    env.step(zeros(env))
     env.backend.qvel[1] = float("nan")
-    obs, reward, done, info = env.step(torch.zeros(env.num_envs, env.act_dim))
+    obs, reward, done, info = env.step(zeros(env))
     assert info["unstable"][1] and done[1] and reward[1] == -1.0
     assert not info["unstable"][[0, 2, 3]].any() and not done[[0, 2, 3]].any()
     assert torch.isfinite(env.backend.qpos).all() and torch.isfinite(obs).all()
     assert env.t[1] == 0
+
+
+def test_bc_and_action_penalty_see_the_clipped_action(world):
+    env = make_env(world, B=2)
+    a = torch.zeros(2, env.act_dim)
+    a[1] = 3.0  # out of range: clipped to 1
+    info = env.step(a)[3]
+    assert info["action"][0] == 0.0 and info["action"][1] == pytest.approx(1.0)
+    assert info["bc"][1] < info["bc"][0]
 
 
 @pytest.mark.slow
@@ -151,7 +190,7 @@ def test_warp_cpu_device_agrees_with_c_mujoco(world):
     pytest.importorskip("mujoco_warp")
     envs = [make_env(world, B=2, backend=b) for b in ("cpu", "warp")]
     for e in envs:
-        e.set_gains(gains(2, 400.0))
+        e.set_gains(gains(2))
     g = torch.Generator().manual_seed(0)
     for _ in range(10):
         a = torch.rand(2, envs[0].act_dim, generator=g) * 2 - 1
@@ -164,17 +203,16 @@ def test_warp_cpu_device_agrees_with_c_mujoco(world):
 
 
 @pytest.mark.slow
-def test_warp_welds_are_per_world(world):
+def test_warp_gains_are_per_world(world):
     pytest.importorskip("mujoco_warp")
-    env = make_env(world, B=2, backend="warp", lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)  # held 10 cm up
-    g = gains(2, 400.0)
-    g.kp[1], g.kv[1], g.strength[1] = 40.0, 2 * math.sqrt(40.0), 0.1  # world 1: a tenth of the strength
+    env = make_env(world, B=2, backend="warp", **HELD_UP)
+    g = gains(2)
+    g.kp[1], g.kv[1] = 40.0, 2.5  # world 1: half the gains, twice the sag
     env.set_gains(g)
-    z0 = env.read().obj[:, 2].clone()
-    for _ in range(30):
-        env.step(torch.zeros(2, env.act_dim))
-    dz = z0 - env.read().obj[:, 2]
-    assert abs(dz[0]) < 0.005 and dz[1] > 0.03, dz  # world 1's soft weld lets it sag, world 0 holds
+    for _ in range(40):
+        info = env.step(torch.zeros(2, env.act_dim))[3]
+    sag = BOX_MASS * 9.81 / torch.tensor([80.0, 40.0])
+    assert torch.allclose(info["err_pos"].cpu(), sag, rtol=0.1), info["err_pos"]
 
 
 def test_torchrl_env_specs_and_rollout(world):
@@ -191,13 +229,14 @@ def test_torchrl_env_specs_and_rollout(world):
 
 def test_stagger_desynchronises_episodes(world):
     env = make_env(world, B=16)
+    env.set_gains(gains(16))  # held near the demo: no early resets
     env.stagger(torch.Generator().manual_seed(0))
     assert len(set(env.t.tolist())) > 8 and not env.counted.any()
     frame = env.t.clone()
     torch.testing.assert_close(env.read().obj, env.task.obj[frame])  # each world sits at its frame
     ends = []
     for _ in range(T):
-        _, _, done, info = env.step(torch.zeros(env.num_envs, env.act_dim))
+        _, _, done, info = env.step(zeros(env))
         ends.append(done.nonzero().flatten().tolist())
         assert not (done & info["counted"]).any()  # the partial first episodes are not counted
     assert len({tuple(e) for e in ends if e}) > 5  # worlds finish at different steps
@@ -205,13 +244,12 @@ def test_stagger_desynchronises_episodes(world):
 
 
 def test_per_world_gravity_and_friction(world):
-    env = make_env(world, B=2, lift=0.0, start_z=SUPPORT_TOP + 0.04 + 0.10)
-    env.set_gains(gains(2, 0.0))
+    env = make_env(world, B=2, **HELD_UP)
     env.backend.set_gravity(torch.tensor([[0.0, 0.0, 0.0], [0.0, 0.0, -9.81]]))
     env.backend.set_friction_scale(torch.tensor([1.0, 0.5]))
     z0 = env.read().obj[:, 2].clone()
     for _ in range(20):
-        env.step(torch.zeros(2, env.act_dim))
+        env.step(torch.zeros(2, env.act_dim), auto_reset=False)
     dz = z0 - env.read().obj[:, 2]
     assert abs(dz[0]) < 1e-3 and dz[1] > 0.05  # weightless in world 0 only
     m0, m1 = env.backend.models

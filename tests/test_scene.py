@@ -107,7 +107,8 @@ def test_hands_only_scene_has_no_contacts(compose):
 def test_self_and_hand_hand_contacts_are_options(compose):
     hand = hand_of("inspire")
     counts = {}
-    for flags in ((), ("sim.collision.hand_hand=true",), ("sim.collision.hand_self=true",)):
+    off = ("sim.collision.hand_self=false",)  # the default is on (the reference's)
+    for flags in (off, (*off, "sim.collision.hand_hand=true"), ("sim.collision.hand_self=true",)):
         scene = build_scene(hand, None, sim_cfg(compose, *flags))
         m = scene.compile()
         d = mujoco.MjData(m)
@@ -125,8 +126,8 @@ def test_self_and_hand_hand_contacts_are_options(compose):
         pairs = {(m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]) for c in d.contact[: d.ncon]}
         names = [(m.body(a).name.split("/")[0], m.body(b).name.split("/")[0]) for a, b in pairs]
         counts[flags] = (rest_contacts, sum(a != b for a, b in names), sum(a == b for a, b in names), m.nexclude)
-    assert counts[()] == (0, 0, 0, 0)
-    rest, cross, same, excludes = counts[("sim.collision.hand_hand=true",)]
+    assert counts[off] == (0, 0, 0, 0)
+    rest, cross, same, excludes = counts[(*off, "sim.collision.hand_hand=true")]
     assert rest == 0 and cross > 0 and same == 0 and excludes == 0
     rest, cross, same, excludes = counts[("sim.collision.hand_self=true",)]
     assert rest == 0 and cross == 0 and same > 0 and excludes > 0  # adjacent links are excluded at rest

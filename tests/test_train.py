@@ -68,10 +68,11 @@ def test_killed_run_resumes_where_it_stopped(outputs):
         "method.curriculum.gap=1",
         "method.curriculum.window=2",
         "method.curriculum.thresholds.task=0.0",
-        "method.curriculum.min_length_frac=0",
-        "method.curriculum.hard_stop=10",
+        "method.curriculum.length_slack=1000",
+        "method.curriculum.timing_epochs=0",
+        "method.curriculum.zero_epochs=0",
     ]
-    cmd = [sys.executable, "-m", "src.rl.train", *common, "rl.max_iterations=100000"]
+    cmd = [sys.executable, "-m", "src.rl.train", *common, "rl.max_epochs=100000"]
     run = outputs / "runs/smoke/allegro/lidbox-0-100/ours/seed0-resume"
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     deadline = time.time() + 300
@@ -89,7 +90,7 @@ def test_killed_run_resumes_where_it_stopped(outputs):
     killed = torch.load(run / "last.pt", weights_only=False)
     k = killed["iteration"]
     assert k >= 3 and not killed["finished"]
-    args = [*common, f"rl.max_iterations={k + 3}"]
+    args = [*common, f"rl.max_epochs={k + 3}"]
     r = run_module("src.rl.train", *args)
     assert r.returncode == 0, r.stderr[-3000:]
     assert f"resuming {run} at iteration {k}" in r.stderr
@@ -100,7 +101,7 @@ def test_killed_run_resumes_where_it_stopped(outputs):
         rows = list(csv.DictReader(f))
     assert [int(r["iteration"]) for r in rows] == list(range(1, k + 4))
     resumed = rows[k]  # first iteration after the checkpoint
-    assert float(resumed["kp"]) <= killed["curriculum"]["kp"] + 1e-6
+    assert float(resumed["kp"]) <= killed["curriculum"]["upper"][0] + 1e-6
     r = run_module("src.rl.train", *args)  # a finished run is not trained again
     assert r.returncode == 0 and "resuming" in r.stderr
     assert torch.load(run / "last.pt", weights_only=False)["iteration"] == k + 3
@@ -109,7 +110,7 @@ def test_killed_run_resumes_where_it_stopped(outputs):
 @pytest.mark.slow
 def test_best_by_eval_keeps_the_checkpoint_of_the_highest_add_auc(outputs):
     args = ("rl=smoke", "method=task_aux", f"paths.outputs={outputs}", "eval.episodes=2", "run.tag=-best-eval")
-    r = run_module("src.rl.train", *args, "rl.best_by=eval", "rl.eval_every=1", "rl.max_iterations=4")
+    r = run_module("src.rl.train", *args, "rl.best_by=eval", "rl.eval_every=1", "rl.max_epochs=4")
     assert r.returncode == 0, r.stderr[-3000:]
     run = Path(last_line(r.stdout))
     with (run / "log.csv").open() as f:
@@ -135,10 +136,7 @@ def test_best_by_is_checked_before_training():
 def test_other_config_in_the_same_run_dir_is_refused(outputs, tmp_path):
     from src.rl.checkpoint import config_difference
 
-    assert (
-        config_difference({"rl": {"num_envs": 4, "max_iterations": 3}}, {"rl": {"num_envs": 4, "max_iterations": 9}})
-        is None
-    )
+    assert config_difference({"rl": {"num_envs": 4, "max_epochs": 3}}, {"rl": {"num_envs": 4, "max_epochs": 9}}) is None
     assert "rl.num_envs" in config_difference({"rl": {"num_envs": 4}}, {"rl": {"num_envs": 8}})
 
 

@@ -1,30 +1,37 @@
-# PPO (src/rl/ppo.py) with the reference's network and losses; sizes follow the machine:
-# ${if_cuda:<gpu>,<cpu>} resolves to the first value when CUDA is visible.
+# PPO (src/rl/ppo.py) as the reference trains it (rl_games a2c_continuous, its example command); sizes follow
+# the machine: ${if_cuda:<gpu>,<cpu>} resolves to the first value when CUDA is visible.
 name: default
-num_envs: ${if_cuda:16384,32}  # on the GPU 16384 learned faster than 8192 (README: "Worlds, horizon and
-                               # minibatches")
-horizon: 16                  # steps per world per iteration (reference)
-max_iterations: ${if_cuda:2000,1000}
-max_minutes: ${if_cuda:60,10}  # wall-clock budget; training stops at whichever comes first
-eval_every: ${if_cuda:50,20}   # iterations between ADD-AUC evaluations (0: only at the end)
+num_envs: ${if_cuda:4096,32}   # worlds (reference example: 4096; the paper's runs: 12,000)
+horizon: 16                    # steps per world per epoch
+max_epochs: ${if_cuda:5000,600}  # the budget, in epochs (one rollout + one PPO update each; reference: 5000)
+max_minutes: ${if_cuda:600,15}   # a wall-clock safety net only: training stops there even before max_epochs
+eval_every: ${if_cuda:100,50}  # epochs between deterministic ADD-AUC evaluations (0: only at the end)
 checkpoint_every: 10
-best_by: task                # best.pt: task (highest mean task reward of the last 100 episodes, the reference's
-                             # rule) or eval (highest in-training ADD-AUC, deterministic; needs eval_every > 0)
-profile: false               # log the policy / environment / reward-normalisation share of each collection
-                             # (synchronises the GPU around each part, so a little slower)
+best_by: task                # best.pt: task (highest mean task reward of the last 100 episodes once the
+                             # curriculum has settled, the reference's rule) or eval (highest in-training ADD-AUC)
+profile: false               # log the policy / environment / reward share of each collection (synchronises
+                             # the GPU around each part, so a little slower)
 ppo:
   hidden: [512, 512, 256, 128]
+  shared: true               # one ELU trunk for the actor and the critic (rl_games separate: False)
   lr: 3.0e-4
-  kl_target: 0.008
+  lr_min: 1.0e-6
+  lr_max: 1.0e-2
+  kl_target: 0.008           # adaptive lr: /1.5 above 2x, x1.5 below 0.5x
   gamma: 0.99
   lmbda: 0.95
   clip: 0.2
   entropy: 0.0
-  critic_coef: 2.0
-  epochs: 5
-  minibatches: 4
+  critic_coef: 4.0           # weight of (V - R)^2 / 2, rl_games' convention
+  clip_value: true
+  epochs: auto               # mini-epochs per update; auto: max(1, int(5 num_envs / 4096)) (reference)
+  minibatches: 2             # minibatch = num_envs x horizon / this (reference: num_envs x 8 at horizon 16)
   max_grad_norm: 1.0
-  init_log_std: -1.0
+  init_log_std: 0.0          # a fixed-at-start, learned log std; 0: std 1 (reference)
+  init_mean_scale: 0.01      # bound of the uniform init of the action-mean layer's weights
   bounds_coef: 1.0e-4
-  normalize_obs: true
-  normalize_reward: true
+  normalize_obs: false       # running mean/std of the observations (reference: off; observations are clipped)
+  reward_scale: 0.1          # rewards x this before the returns (rl_games scale_value)
+  normalize_value: true      # the critic learns returns normalised by their running mean and std
+  normalize_return: false    # true: the former default, rewards divided by a running std of the return
+  clip_obs: 5.0              # normalised observations are clipped to this (with normalize_obs)

@@ -1,4 +1,4 @@
-# A handful of worlds and iterations: finishes on the CPU in under 2 minutes for any method.
+# A handful of worlds and epochs: finishes on the CPU in under 2 minutes for any method.
 defaults:
   - default
   - _self_
@@ -6,7 +6,7 @@ defaults:
 name: smoke
 num_envs: 4
 horizon: 8
-max_iterations: 3
+max_epochs: 3
 max_minutes: 2
 eval_every: 0
 checkpoint_every: 1

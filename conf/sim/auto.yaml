@@ -17,9 +17,9 @@ scene:
     size: [0.2, 0.2, 0.1] # m, full extents x, y, z
     friction: 1.0
   object_pos: [0.0, 0.0, 0.0]   # m, where the object's free joint starts (episodes set it from the demo)
-  hand_gravcomp: 1.0      # body gravity compensation of the hands: 1 holds a floating hand still (see docs/hands.md)
+  hand_gravcomp: 0.8      # body gravity compensation of the hands (reference 0.8; 1 holds a floating hand still)
 collision:                # hand geoms always touch the object; these add more pairs (slower)
-  hand_self: false        # contacts between links of one hand (adjacent and palm-proximal pairs excluded)
+  hand_self: true         # contacts between links of one hand (reference: on; adjacent and palm-proximal pairs excluded)
   hand_hand: false        # contacts between the left and the right hand
 warp:                     # MuJoCo Warp buffers per world: too small drops contacts or constraint rows (such a
                           # world is reset as unstable), too large costs speed; check `overflow` in the bench

@@ -25,10 +25,11 @@ log = logging.getLogger("evaluate")
 def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.device):
     """The deterministic policy of a checkpoint: obs (E, O) -> action (E, A)."""
     from src.rl import checkpoint as ckpt
-    from src.rl.ppo import PPO, PPOConfig
+    from src.rl.ppo import PPO
+    from src.rl.setup import ppo_config
 
     state = ckpt.load(checkpoint, device)
-    ppo = PPO(state["obs_dim"], state["act_dim"], num_envs, PPOConfig.from_dict(cfg.rl.ppo), device)
+    ppo = PPO(state["obs_dim"], state["act_dim"], num_envs, ppo_config(cfg.rl), device)
     ppo.load_state_dict(state["ppo"])
     return (lambda obs: ppo.act(obs, deterministic=True)[0]), state
 
@@ -36,7 +37,7 @@ def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.
 def evaluate_run(cfg: DictConfig, run_dir: Path, checkpoint: Path | None) -> Path:
     """Roll out `cfg.eval.episodes` episodes, score them, write the eval artifact; return its path."""
     from src.eval.rollout import rollout, score
-    from src.rl.env import make_env
+    from src.rl.setup import make_env
 
     episodes = int(cfg.eval.episodes)
     env = make_env(cfg, episodes)

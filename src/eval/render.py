@@ -102,7 +102,7 @@ def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray
     """One deterministic episode: qpos per frame (T, nq), demo object states (T, 8), object model path."""
     from src.eval.evaluate import load_policy
     from src.eval.rollout import evaluation_mode
-    from src.rl.env import make_env
+    from src.rl.setup import make_env
 
     env = make_env(cfg, 1)
     policy = load_policy(checkpoint, cfg, 1, env.device)[0] if checkpoint is not None else None

@@ -7,23 +7,23 @@ later frames are failures at every ADD threshold.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import torch
 
 from src.eval import metrics
-from src.rl.curriculum import Gains
 from src.rl.env import BimanualEnv
+from src.sim.virtual_controller import Gains
 
 
 def evaluation_mode(env: BimanualEnv) -> None:
-    """Virtual controllers off, nominal physics, no curriculum terminations."""
-    B, dev = env.num_envs, env.device
-    env.set_gains(Gains(torch.zeros(B, 7, device=dev), torch.zeros(B, 7, device=dev), torch.zeros(B, 1, device=dev)))
+    """Virtual controller off, nominal physics; episodes end only when the object falls (or a world fails)."""
+    env.set_gains(Gains.zeros(env.num_envs, env.device))
     env.set_gravity(torch.tensor([0.0, 0.0, -9.81]))
     env.backend.set_friction_scale(1.0)
-    env.maniptrans_eps = None
-    env.terminations = type(env.terminations)(drop_below=env.terminations.drop_below, early_task=0.0)
+    env.limits = None
+    env.terminations = dataclasses.replace(env.terminations, early_task=0.0, max_errors=(0.0, 0.0, 0.0))
 
 
 @torch.no_grad()

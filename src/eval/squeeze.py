@@ -48,7 +48,7 @@ def probe(env, distances: list[float]) -> dict[str, torch.Tensor]:
 
 @stage_main("squeeze", "scripted squeeze-and-follow probe: can the hands lift the object at all")
 def main(cfg: DictConfig) -> None:
-    from src.rl.env import make_env
+    from src.rl.setup import make_env
 
     distances = [float(x) for x in cfg.eval.squeeze]
     if not distances:

@@ -30,6 +30,7 @@ import torch
 from src.sim.backends import make_backend
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, initial_qpos
+from src.sim.world import compile_scene
 
 
 @dataclass(frozen=True)
@@ -54,8 +55,6 @@ class SideReplay:
 
 def compile_with_layout(hand: HandModel, object_xml: Path | None, sim_cfg: Any) -> tuple[mujoco.MjModel, SceneLayout]:
     """The environment's scene (same builder, same sensors) and its layout."""
-    from src.rl.env import compile_scene
-
     return compile_scene(hand, object_xml, sim_cfg)
 
 

@@ -22,7 +22,7 @@ from src.entry import StageError
 
 # Keys that may differ between an interrupted run and its continuation (budget and bookkeeping only).
 RESUMABLE_KEYS = (
-    "rl.max_iterations",
+    "rl.max_epochs",
     "rl.max_minutes",
     "rl.eval_every",
     "rl.checkpoint_every",

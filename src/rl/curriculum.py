@@ -1,19 +1,31 @@
-"""Curricula as small state machines whose state goes into checkpoints.
+"""Curricula as small state machines, stepped once per epoch (one rollout and PPO update), whose state goes
+into checkpoints.
 
-`VirtualControllerCurriculum` is Algorithm 1 of the paper (the `ours` method): the virtual object
-controllers start strong and their gains decay by (phi_p, phi_v) whenever the running means of the
-per-step episode rewards pass their thresholds; below a floor they are set to zero; once training has
-used `hard_stop` of its budget (iterations or wall time, whichever is further) they are zero regardless.
-As in the reference, gains are sampled per world and per DoF in [lower_ratio * gain, gain] after each
-decay, there is a wait at the start and after each decay, and a decay also needs episodes that reach
-(nearly) the end of the clip. With `pace`, a decay also happens whenever the gains are behind an even
-schedule that reaches the floor at the hard stop, so a short budget ends in small steps, not a cliff.
+`VirtualControllerCurriculum` is the `ours` method as the reference release trains it (its
+envs/curriculum.py with `--curr_schedule uniform --uniform_mode slow`). The virtual object controller
+(src/sim/virtual_controller.py) starts at kp, kv, force = (80, 5, 50). A decay happens at an epoch only when
+all of these hold:
+- epoch >= `wait` (100) and at least `gap` (40) epochs since the last change;
+- every reward deque (task, imitation, BC, contact: one entry per reset event, the mean over the episodes
+  that ended of their reward summed and divided by the clip's steps; `window` 30 entries) is full and its
+  mean is >= its threshold (0.6, 0.01, 0.01, 0.01);
+- the deque of episode lengths is full and its mean is >= the clip's steps - `length_slack` (2).
+A decay multiplies the upper gains by `decay` (kp, kv x 0.9; the force limit x 1) and sets the lower ones to
+`lower` x upper (0.8); below `zero_kp` (0.05) all gains become 0, and the lower ones 0 below
+`zero_lower_kp`. After every change each world draws its kp and kv per DoF uniformly in [lower, upper].
+A dial-back restores the previous gains (kp x `dialback_kp`, 0.98) when the achieved episode length (an
+EMA(0.5) of the reset events' mean lengths) stays under `dialback_length` (80 steps) for more than
+`dialback_wait` (500) epochs after the last change. From epoch max_epochs - `zero_epochs` (1000) on, the
+gains are 0. The four epoch counts are the reference's for its 5000-epoch budget (`timing_epochs`) and
+scale with `rl.max_epochs` (1000 epochs: wait 20, gap 8, dial-back after 100, zero from epoch 800).
+`pace` (off; the former default of this project) also decays whenever fewer decays have happened than an
+even schedule from kp_init to zero_kp at the hard stop.
 
-`ManipTransSchedule` is the ManipTrans baseline: exponential schedules for gravity (0 -> 9.81), friction
-(4 -> 1) and the early-termination error thresholds, stepped every `interval` of the training budget and
-final from `final` of it on.
+`ManipTransSchedule` is the ManipTrans baseline (envs/maniptrans_curr.py): gravity 0 -> 9.81, friction 4 -> 1
+and the early-termination error thresholds on exponential schedules stepped every `interval_epochs` (500)
+and final at max_epochs - `zero_epochs`, scaled like the above.
 
-`NoCurriculum` keeps the object free (gains zero) and physics nominal.
+Methods without a curriculum keep the object free (gains zero) and the physics nominal.
 """
 
 from __future__ import annotations
@@ -25,163 +37,216 @@ from typing import Any
 
 import torch
 
+from src.sim.virtual_controller import NDOF, Gains
+
 TERMS = ("task", "imitation", "bc", "contact")
 
 
-@dataclass
-class Gains:
-    """Virtual controller gains per world and object DoF (6 base + hinge), mass-normalised (1/s^2, 1/s)."""
-
-    kp: torch.Tensor  # (B, 7)
-    kv: torch.Tensor  # (B, 7)
-    strength: torch.Tensor  # (B, 1) kp relative to its initial value: scales gravity compensation
+def scaled(epochs: int, max_epochs: int, timing_epochs: int) -> int:
+    """An epoch count of the reference's `timing_epochs` budget, scaled to `max_epochs` (0: unscaled)."""
+    if timing_epochs <= 0:
+        return int(epochs)
+    return int(round(epochs * max_epochs / timing_epochs))
 
 
 @dataclass
 class VirtualControllerCurriculum:
-    kp_init: float
-    kv_init: float
-    decay_kp: float = 0.9
-    decay_kv: float = 0.9
-    lower_ratio: float = 0.8
-    thresholds: dict[str, float] = field(default_factory=lambda: {"task": 0.6})
-    window: int = 30
-    wait: int = 100  # iterations before the first decay
-    gap: int = 40  # iterations between decays
-    min_length_frac: float = 0.98  # mean episode length / clip length needed for a decay
-    floor: float = 0.05  # kp below floor * kp_init -> zero
-    hard_stop: float = 0.8  # fraction of the training budget after which gains are zero
-    pace: bool = False  # also decay whenever behind the even pace that reaches the floor at hard_stop
+    kp_init: float  # N/m | N m/rad (weld: 1/s^2)
+    kv_init: float  # N s/m | N m s/rad (weld: 1/s)
+    force_init: float  # N | N m per DoF
+    decay: tuple[float, float, float]  # upper kp, kv, force x this per decay
+    lower: tuple[float, float, float]  # lower gains = this x upper
+    thresholds: dict[str, float]  # per reward deque
+    window: int  # entries per deque
+    wait: int  # epochs before the first decay (at timing_epochs)
+    gap: int  # epochs between changes (at timing_epochs)
+    length_slack: int  # steps: decays need a mean episode length >= clip steps - this
+    zero_kp: float  # upper kp below this (or force below zero_force): all gains 0
+    zero_force: float
+    zero_lower_kp: float  # lower kp below this: lower gains 0
+    dialback_length: float  # steps: achieved length under this ...
+    dialback_wait: int  # ... for more than this many epochs after the last change: dial back
+    dialback_kp: float  # the restored kp x this
+    zero_epochs: int  # gains 0 from max_epochs - this on
+    timing_epochs: int  # the budget the four epoch counts are for (0: use them as they are)
+    pace: bool  # also decay when behind an even schedule to zero_kp at the hard stop
+    max_epochs: int  # the run's budget
+    episode_steps: int  # steps of a whole episode (the clip's frames - 1)
     # state
-    kp: float = field(init=False)
-    kv: float = field(init=False)
-    last_change: int = field(init=False, default=-(10**9))  # iteration of the last change
+    upper: list[float] = field(init=False)  # kp, kv, force
+    lower_gains: list[float] = field(init=False)
+    previous: list[list[float]] = field(init=False, default_factory=list)  # uppers before each decay
+    last_change: int = field(init=False, default=0)
     decays: int = field(init=False, default=0)
+    dialbacks: int = field(init=False, default=0)
+    achieved: float = field(init=False, default=0.0)  # EMA(0.5) of the reset events' mean episode length
     history: dict[str, deque] = field(init=False)
 
     def __post_init__(self) -> None:
-        self.kp, self.kv = self.kp_init, self.kv_init
+        self.upper = [float(self.kp_init), float(self.kv_init), float(self.force_init)]
+        self.lower_gains = [u * r for u, r in zip(self.upper, self.lower, strict=True)]
         self.history = {k: deque(maxlen=self.window) for k in (*TERMS, "length")}
+        s = lambda e: scaled(e, self.max_epochs, self.timing_epochs)  # noqa: E731
+        self.wait_epochs, self.gap_epochs = s(self.wait), max(1, s(self.gap))
+        self.dialback_epochs = s(self.dialback_wait)
+        self.zero_epoch = self.max_epochs - s(self.zero_epochs)
+
+    @property
+    def kp(self) -> float:
+        return self.upper[0]
 
     @property
     def active(self) -> bool:
-        return self.kp > 0.0
+        return self.upper[0] > 0.0
 
-    def settled(self, progress: float) -> bool:
-        """Whether training now sees the final task: the controllers are off."""
+    def settled(self, epoch: int) -> bool:
+        """Whether training now sees the final task: the controller is off."""
         return not self.active
 
-    def record(self, episode_means: dict[str, torch.Tensor], lengths: torch.Tensor, clip_len: int) -> None:
-        """Append finished episodes: per-step mean reward of each term (E,) and lengths (E,)."""
+    def record(self, means: dict[str, torch.Tensor], lengths: torch.Tensor) -> None:
+        """Append reset events: per event (E,) the mean over its finished episodes of each term's per-step
+        reward and of their lengths (steps)."""
         for k in TERMS:
-            if k in episode_means:
-                self.history[k].extend(episode_means[k].tolist())
-        self.history["length"].extend((lengths.float() / clip_len).tolist())
+            if k in means:
+                self.history[k].extend(means[k].tolist())
+        for length in lengths.tolist():
+            self.history["length"].append(length)
+            self.achieved = 0.5 * self.achieved + 0.5 * length
 
-    def ready(self, iteration: int) -> bool:
-        """Would Algorithm 1 decay now: every tracked running mean above its threshold, waits respected."""
-        if not self.active or iteration < self.wait or iteration - self.last_change < self.gap:
-            return False
-        for k, sigma in self.thresholds.items():
-            h = self.history[k]
-            if len(h) < self.window or sum(h) / len(h) < sigma:
-                return False
+    def _mean(self, key: str) -> float:
+        h = self.history[key]
+        return sum(h) / len(h) if h else math.nan
+
+    def gates(self) -> dict[str, bool]:
+        """Which of the decay's conditions on the deques hold now (full and above the threshold)."""
+        out = {k: len(self.history[k]) == self.window and self._mean(k) >= s for k, s in self.thresholds.items()}
         h = self.history["length"]
-        return len(h) == self.window and sum(h) / len(h) >= self.min_length_frac
+        out["length"] = len(h) == self.window and self._mean("length") >= self.episode_steps - self.length_slack
+        return out
 
-    def behind(self, progress: float) -> bool:
-        """With `pace`: fewer decays so far than an even schedule from kp_init to the floor at hard_stop.
-
-        Short budgets need this: gated decays every `gap` iterations may get only part of the way before
-        the hard stop, which then drops the gains to zero in one step.
-        """
-        if not (self.pace and self.active and 0.0 < self.decay_kp < 1.0 and 0.0 < self.floor < 1.0):
+    def ready(self, epoch: int) -> bool:
+        """Would the reference decay now."""
+        if not self.active or epoch < self.wait_epochs or epoch - self.last_change < self.gap_epochs:
             return False
-        needed = math.log(self.floor) / math.log(self.decay_kp)  # decays from kp_init to the floor
-        return self.decays < math.floor(progress / self.hard_stop * needed)
+        return all(self.gates().values())
 
-    def update(self, iteration: int, progress: float = 0.0) -> bool:
-        """Advance the state machine; True when the gains changed (the caller resamples them).
+    def behind(self, epoch: int) -> bool:
+        """With `pace`: fewer decays than an even schedule from kp_init to zero_kp at the hard stop."""
+        if not (self.pace and self.active and 0.0 < self.decay[0] < 1.0 and 0.0 < self.zero_kp < self.kp_init):
+            return False
+        needed = math.log(self.zero_kp / self.kp_init) / math.log(self.decay[0])
+        return self.decays < math.floor(epoch / max(1, self.zero_epoch) * needed)
 
-        `progress` is the fraction of the training budget used so far.
-        """
-        if self.active and progress >= self.hard_stop:
-            self.kp = self.kv = 0.0
-        elif self.ready(iteration) or self.behind(progress):
-            self.kp *= self.decay_kp
-            self.kv *= self.decay_kv
+    def dial_back(self, epoch: int) -> bool:
+        """Episodes stay short long after the last change: the controller got too weak."""
+        return (
+            bool(self.previous)
+            and epoch - self.last_change > self.dialback_epochs
+            and len(self.history["length"]) > 0
+            and self.achieved < self.dialback_length
+        )
+
+    def update(self, epoch: int) -> bool:
+        """Advance the state machine at the end of `epoch`; True when the gains changed (resample them)."""
+        if self.active and epoch >= self.zero_epoch:
+            self.upper = [0.0, 0.0, 0.0]
+        elif self.ready(epoch) or self.behind(epoch):
+            self.previous.append(list(self.upper))
+            self.upper = [u * d for u, d in zip(self.upper, self.decay, strict=True)]
             self.decays += 1
-            if self.kp < self.floor * self.kp_init:
-                self.kp = self.kv = 0.0
+            if self.upper[0] < self.zero_kp or self.upper[2] < self.zero_force:
+                self.upper = [0.0, 0.0, 0.0]
+        elif self.dial_back(epoch):
+            kp, kv, force = self.previous.pop()
+            self.upper = [kp * self.dialback_kp, kv, force]
+            self.dialbacks += 1
         else:
             return False
-        self.last_change = iteration
+        self.lower_gains = [u * r for u, r in zip(self.upper, self.lower, strict=True)]
+        if self.lower_gains[0] < self.zero_lower_kp:
+            self.lower_gains = [0.0, 0.0, 0.0]
+        self.last_change = epoch
         for h in self.history.values():
             h.clear()
         return True
 
     def sample(self, num_worlds: int, device: torch.device, generator: torch.Generator | None = None) -> Gains:
-        """Per-world, per-DoF gains in [lower_ratio, 1] x the current gains."""
-        u = torch.rand(num_worlds, 7, generator=generator, device="cpu").to(device)
-        scale = self.lower_ratio + (1.0 - self.lower_ratio) * u
-        kp, kv = self.kp * scale, self.kv * scale
-        strength = torch.full((num_worlds, 1), self.kp / self.kp_init if self.kp_init else 0.0, device=device)
-        return Gains(kp=kp, kv=kv, strength=strength)
+        """Per-world, per-DoF gains uniform in [lower, upper]; all zero when any upper gain is zero."""
+        if not self.active or min(self.upper) <= 0.0:
+            return Gains.zeros(num_worlds, device)
+        u = torch.rand(3, num_worlds, NDOF, generator=generator, device="cpu").to(device)
+        kp, kv, force = (lo + (hi - lo) * x for lo, hi, x in zip(self.lower_gains, self.upper, u, strict=True))
+        strength = torch.full((num_worlds, 1), self.kp / self.kp_init, device=device)
+        return Gains(kp=kp, kv=kv, force=force, strength=strength)
 
     def state_dict(self) -> dict[str, Any]:
-        return {
-            "kp": self.kp,
-            "kv": self.kv,
-            "last_change": self.last_change,
-            "decays": self.decays,
-            "history": {k: list(v) for k, v in self.history.items()},
-        }
+        keys = ("upper", "lower_gains", "previous", "last_change", "decays", "dialbacks", "achieved")
+        state = {k: getattr(self, k) for k in keys}
+        state["history"] = {k: list(v) for k, v in self.history.items()}
+        return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        self.kp, self.kv = state["kp"], state["kv"]
-        self.last_change, self.decays = state["last_change"], state["decays"]
+        for k, v in state.items():
+            if k != "history":
+                setattr(self, k, v)
         for k, v in state["history"].items():
             self.history[k] = deque(v, maxlen=self.window)
 
     def log(self) -> dict[str, float]:
-        return {"curriculum/kp": self.kp, "curriculum/kv": self.kv, "curriculum/decays": float(self.decays)}
+        out = {
+            "kp": self.upper[0],
+            "kv": self.upper[1],
+            "force": self.upper[2],
+            "kp_lower": self.lower_gains[0],
+            "decays": float(self.decays),
+            "dialbacks": float(self.dialbacks),
+            "achieved_length": self.achieved,
+        }
+        out.update({f"gate_{k}": self._mean(k) for k in (*TERMS, "length")})
+        return out
 
 
-def exp_schedule(start: float, end: float, progress: float, interval: float, final: float) -> float:
-    """start * (end/start)^(k/K) with k = floor(progress/interval), K = floor(final/interval), k <= K."""
-    steps = max(1, int(final / interval + 1e-9))
-    k = min(int(progress / interval + 1e-9), steps)
+def exp_schedule(start: float, end: float, epoch: int, interval: int, final: int) -> float:
+    """start * (end/start)^(k/K) with k = floor(epoch/interval), K = floor(final/interval), k <= K."""
+    steps = max(1, final // max(1, interval))
+    k = min(epoch // max(1, interval), steps)
     return start * (end / start) ** (k / steps)
 
 
 @dataclass
 class ManipTransSchedule:
-    """Exponential schedules of the ManipTrans baseline; values are read with `values(iteration)`."""
+    """Exponential schedules of the ManipTrans baseline; values are read with `values(epoch)`."""
 
-    final: float = 0.7  # fraction of the training budget at which the final values are reached
-    interval: float = 0.1  # fraction of the budget between steps of the schedule
-    gravity: tuple[float, float] = (9.81, 0.005)  # pseudo value g_bar: applied gravity = 9.81 - g_bar
-    friction: tuple[float, float] = (4.0, 1.0)
-    eps_finger: tuple[float, float] = (0.1, 0.05)  # m
-    eps_pos: tuple[float, float] = (0.1, 0.03)  # m
-    eps_rot: tuple[float, float] = (1.57, 0.52)  # rad
+    interval_epochs: int  # epochs between steps of the schedule (at timing_epochs)
+    zero_epochs: int  # final values from max_epochs - this on (at timing_epochs)
+    timing_epochs: int
+    gravity: tuple[float, float]  # pseudo value g_bar: applied gravity = 9.81 - g_bar
+    friction: tuple[float, float]
+    eps_finger: tuple[float, float]  # m
+    eps_pos: tuple[float, float]  # m
+    eps_rot: tuple[float, float]  # rad
+    max_epochs: int
     last: dict[str, float] = field(init=False, default_factory=dict)
 
-    def values(self, progress: float) -> dict[str, float]:
+    def __post_init__(self) -> None:
+        self.interval = max(1, scaled(self.interval_epochs, self.max_epochs, self.timing_epochs))
+        self.final = self.max_epochs - scaled(self.zero_epochs, self.max_epochs, self.timing_epochs)
+
+    def values(self, epoch: int) -> dict[str, float]:
         v = {
-            name: exp_schedule(*getattr(self, name), progress, self.interval, self.final)
+            name: exp_schedule(*getattr(self, name), epoch, self.interval, self.final)
             for name in ("gravity", "friction", "eps_finger", "eps_pos", "eps_rot")
         }
         v["gravity"] = 9.81 - v["gravity"]
         return v
 
-    def settled(self, progress: float) -> bool:
+    def settled(self, epoch: int) -> bool:
         """Whether training now sees the final task: full gravity, final friction and thresholds."""
-        return progress >= self.final - 1e-9
+        return epoch >= self.final
 
-    def update(self, iteration: int, progress: float = 0.0) -> bool:
+    def update(self, epoch: int) -> bool:
         """True when the scheduled values changed."""
-        v = self.values(progress)
+        v = self.values(epoch)
         changed = any(not math.isclose(v[k], self.last.get(k, math.nan)) for k in v)
         self.last = v
         return changed
@@ -193,4 +258,4 @@ class ManipTransSchedule:
         self.last = dict(state["last"])
 
     def log(self) -> dict[str, float]:
-        return {f"curriculum/{k}": v for k, v in self.last.items()}
+        return dict(self.last)

@@ -28,11 +28,29 @@ COLUMNS = (
     "episode_task",
     "episode_length",
     "failed",
+    "end_drop",  # shares of the finished episodes that ended on the fall, the early reset, the error limits
+    "end_early",
+    "end_limits",
+    "end_unstable",
     "unstable",
-    "kp",
+    "nonfinite",
+    "kp",  # the virtual object controller's upper gains (src/rl/curriculum.py), then its state
     "kv",
-    "gravity",
+    "force",
+    "kp_lower",
+    "decays",
+    "dialbacks",
+    "achieved_length",
+    "gate_task",  # means of the curriculum's deques (empty after a change)
+    "gate_imitation",
+    "gate_bc",
+    "gate_contact",
+    "gate_length",
+    "gravity",  # ManipTrans's schedule
     "friction",
+    "eps_finger",
+    "eps_pos",
+    "eps_rot",
     "add_auc",
     "add_auc_std",
     "lr",
@@ -110,7 +128,7 @@ def progress_line(r: dict[str, Any]) -> str:
         f"imi {r.get('imitation', 0):.3f}",
         f"bc {r.get('bc', 0):.3f}",
         f"con {r.get('contact', 0):.3f}",
-        f"kp {r.get('kp', 0):.1f} kv {r.get('kv', 0):.1f}",
+        f"kp {r.get('kp', 0):.2f} decays {int(r.get('decays', 0) or 0)}",
     ]
     if r.get("add_auc") is not None and not math.isnan(r["add_auc"]):
         parts.append(f"ADD-AUC {r['add_auc']:.3f}")

@@ -1,12 +1,16 @@
-"""PPO on TorchRL: its actor/critic modules, GAE and clipped PPO loss, with an explicit update schedule.
+"""PPO on TorchRL (its modules, GAE and clipped PPO loss), set up as the reference's rl_games trains.
 
-What TorchRL does not have and rl_games (the reference) does, kept small here:
-- `RunningNorm`, observation normalisation with running statistics (inside the networks, so checkpoints
-  carry it);
-- return-based reward normalisation (rewards divided by a running std of the discounted return), which
-  plays the role of rl_games' value normalisation without changing TorchRL's loss;
-- the KL-adaptive learning rate and the bounds loss on the action mean.
-The rollout storage is a preallocated TensorDict of batch [num_envs, horizon] (time last, as GAE wants).
+As rl_games' a2c_continuous with the reference's settings:
+- one ELU trunk shared by the actor and the critic (`shared`; rl_games `separate: False`), a state-independent
+  learned log std starting at `init_log_std` (0: std 1);
+- rewards x `reward_scale` (0.1) before the returns; value normalisation (`normalize_value`): the critic
+  learns returns normalised by their running mean and std, GAE sees its output de-normalised;
+- the clipped value loss, weighted by `critic_coef` on (V - R)^2 / 2; advantages normalised;
+- the KL-adaptive learning rate and the bounds loss on the action mean;
+- `epochs: auto` mini-epochs: max(1, int(5 num_envs / 4096)).
+Inputs are not normalised unless `normalize_obs` (a running mean and std inside the networks, so checkpoints
+carry it). `normalize_return` is the project's former reward normalisation (rewards divided by a running std of
+the discounted return). The rollout storage is a preallocated TensorDict of batch [num_envs, horizon].
 """
 
 from __future__ import annotations
@@ -23,34 +27,38 @@ from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
 
-@dataclass
+@dataclass(frozen=True)
 class PPOConfig:
-    hidden: tuple[int, ...] = (512, 512, 256, 128)
-    lr: float = 3e-4
-    lr_min: float = 1e-6
-    lr_max: float = 1e-2
-    kl_target: float = 0.008  # adaptive lr: /1.5 above 2x, *1.5 below 0.5x
-    gamma: float = 0.99
-    lmbda: float = 0.95
-    clip: float = 0.2
-    entropy: float = 0.0
-    critic_coef: float = 2.0
-    epochs: int = 5
-    minibatches: int = 4
-    max_grad_norm: float = 1.0
-    init_log_std: float = 0.0
-    init_mean_scale: float = 0.01  # bound of the uniform init of the action-mean layer's weights
-    bounds_coef: float = 1e-4
-    normalize_obs: bool = True
-    normalize_reward: bool = True
-    clip_obs: float = 5.0
+    """`rl.ppo` (conf/rl/default.yaml holds the values)."""
 
-    @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> PPOConfig:
-        known = {k: v for k, v in d.items() if k in cls.__dataclass_fields__}
-        if "hidden" in known:
-            known["hidden"] = tuple(known["hidden"])
-        return cls(**known)
+    hidden: tuple[int, ...]
+    shared: bool
+    lr: float
+    lr_min: float
+    lr_max: float
+    kl_target: float
+    gamma: float
+    lmbda: float
+    clip: float
+    entropy: float
+    critic_coef: float
+    clip_value: bool
+    epochs: int | str
+    minibatches: int
+    max_grad_norm: float
+    init_log_std: float
+    init_mean_scale: float
+    bounds_coef: float
+    normalize_obs: bool
+    reward_scale: float
+    normalize_value: bool
+    normalize_return: bool
+    clip_obs: float
+
+    def mini_epochs(self, num_envs: int) -> int:
+        if self.epochs == "auto":
+            return max(1, int(5 * num_envs / 4096))
+        return int(self.epochs)
 
 
 class RunningNorm(nn.Module):
@@ -75,6 +83,9 @@ class RunningNorm(nn.Module):
         self.mean += delta * n / total
         self.count.copy_(total)
 
+    def std(self) -> torch.Tensor:
+        return (self.var + 1e-5).sqrt()
+
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         if not self.enabled:
             return x
@@ -82,18 +93,20 @@ class RunningNorm(nn.Module):
 
 
 class ReturnNorm(nn.Module):
-    """Running std of the discounted return per env; rewards are divided by it (not centred)."""
+    """Reward shaping for learning: x `scale`, then (with `normalize`) divided by a running std of the
+    discounted return per env (the former default)."""
 
-    def __init__(self, num_envs: int, gamma: float, enabled: bool = True):
+    def __init__(self, num_envs: int, gamma: float, scale: float = 1.0, normalize: bool = False):
         super().__init__()
-        self.gamma, self.enabled = gamma, enabled
+        self.gamma, self.scale, self.normalize = gamma, scale, normalize
         self.stats = RunningNorm(1)
         self.register_buffer("ret", torch.zeros(num_envs), persistent=False)  # per env: not checkpointed
 
     @torch.no_grad()
     def forward(self, reward: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
-        """reward (N,), done (N,) bool -> scaled reward (N,)."""
-        if not self.enabled:
+        """reward (N,), done (N,) bool -> reward for learning (N,)."""
+        reward = reward * self.scale
+        if not self.normalize:
             return reward
         self.ret.mul_(self.gamma).add_(reward)
         self.stats.update(self.ret[:, None])
@@ -101,27 +114,53 @@ class ReturnNorm(nn.Module):
         return reward / (self.stats.var.sqrt() + 1e-8)
 
 
-def make_actor_critic(
-    obs_dim: int, act_dim: int, cfg: PPOConfig
-) -> tuple[ProbabilisticActor, ValueOperator, RunningNorm]:
+class Denormalize(nn.Module):
+    """The critic head's normalised value -> the value in reward units (running mean and std of returns)."""
+
+    def __init__(self, stats: RunningNorm, enabled: bool):
+        super().__init__()
+        self.stats, self.enabled = stats, enabled
+
+    def forward(self, v: torch.Tensor) -> torch.Tensor:
+        return v * self.stats.std() + self.stats.mean if self.enabled else v
+
+
+@dataclass
+class Networks:
+    actor: ProbabilisticActor
+    critic: ValueOperator  # normalised values: what the loss trains
+    value: ValueOperator  # de-normalised values: what GAE reads
+    obs_norm: RunningNorm
+    value_stats: RunningNorm
+
+
+def make_networks(obs_dim: int, act_dim: int, cfg: PPOConfig) -> Networks:
     norm = RunningNorm(obs_dim, clip=cfg.clip_obs, enabled=cfg.normalize_obs)
-    actor_mlp = MLP(in_features=obs_dim, out_features=act_dim, num_cells=list(cfg.hidden), activation_class=nn.ELU)
-    # a near-zero initial mean: the first policy follows the reference (hybrid wrist residuals of 0) instead
-    # of a random offset that grows as the observation statistics settle
-    last = actor_mlp[-1]
-    nn.init.uniform_(last.weight, -cfg.init_mean_scale, cfg.init_mean_scale)
-    nn.init.zeros_(last.bias)
+    *body, width = cfg.hidden
+
+    def trunk() -> nn.Module:
+        mlp = MLP(obs_dim, width, num_cells=body, activation_class=nn.ELU, activate_last_layer=True)
+        return nn.Sequential(norm, mlp)
+
+    actor_trunk = trunk()
+    critic_trunk = actor_trunk if cfg.shared else trunk()
+    mean = nn.Linear(width, act_dim)
+    # a near-zero initial mean: the first policy follows the reference (hybrid wrist residuals of 0)
+    nn.init.uniform_(mean.weight, -cfg.init_mean_scale, cfg.init_mean_scale)
+    nn.init.zeros_(mean.bias)
     scale = AddStateIndependentNormalScale(act_dim, scale_lb=1e-4)
     nn.init.constant_(scale.state_independent_scale, cfg.init_log_std)  # exp mapping: log std
     actor = ProbabilisticActor(
-        TensorDictModule(nn.Sequential(norm, actor_mlp, scale), in_keys=["observation"], out_keys=["loc", "scale"]),
+        TensorDictModule(nn.Sequential(actor_trunk, mean, scale), in_keys=["observation"], out_keys=["loc", "scale"]),
         in_keys=["loc", "scale"],
         distribution_class=IndependentNormal,
         return_log_prob=True,
     )
-    critic_mlp = MLP(in_features=obs_dim, out_features=1, num_cells=list(cfg.hidden), activation_class=nn.ELU)
-    critic = ValueOperator(nn.Sequential(norm, critic_mlp), in_keys=["observation"])
-    return actor, critic, norm
+    head = nn.Sequential(critic_trunk, nn.Linear(width, 1))
+    stats = RunningNorm(1)
+    critic = ValueOperator(head, in_keys=["observation"])
+    value = ValueOperator(nn.Sequential(head, Denormalize(stats, cfg.normalize_value)), in_keys=["observation"])
+    return Networks(actor, critic, value, norm, stats)
 
 
 @dataclass
@@ -136,23 +175,28 @@ class PPO:
     lr: float = field(init=False)
 
     def __post_init__(self) -> None:
-        self.actor, self.critic, self.obs_norm = make_actor_critic(self.obs_dim, self.act_dim, self.cfg)
-        self.actor.to(self.device)
-        self.critic.to(self.device)
-        self.return_norm = ReturnNorm(self.num_envs, self.cfg.gamma, self.cfg.normalize_reward).to(self.device)
-        self.gae = GAE(gamma=self.cfg.gamma, lmbda=self.cfg.lmbda, value_network=self.critic, average_gae=False)
+        c = self.cfg
+        self.nets = make_networks(self.obs_dim, self.act_dim, c)
+        self.actor, self.critic, self.obs_norm = self.nets.actor, self.nets.critic, self.nets.obs_norm
+        for m in (self.nets.actor, self.nets.value):
+            m.to(self.device)
+        self.reward_fn = ReturnNorm(self.num_envs, c.gamma, c.reward_scale, c.normalize_return).to(self.device)
+        self.gae = GAE(gamma=c.gamma, lmbda=c.lmbda, value_network=self.nets.value, average_gae=False)
         self.loss = ClipPPOLoss(
-            self.actor,
-            self.critic,
-            clip_epsilon=self.cfg.clip,
-            entropy_coeff=self.cfg.entropy,
-            critic_coeff=self.cfg.critic_coef,
+            self.nets.actor,
+            self.nets.critic,
+            clip_epsilon=c.clip,
+            entropy_coeff=c.entropy,
+            critic_coeff=0.5 * c.critic_coef,  # TorchRL's l2 is (V - R)^2, rl_games weighs (V - R)^2 / 2
             loss_critic_type="l2",
             normalize_advantage=True,
+            clip_value=c.clip if c.clip_value else None,
+            functional=False,  # a shared trunk must learn from both losses
         )
-        params = list(self.actor.parameters()) + [p for p in self.critic.parameters()]
+        params = list(self.nets.actor.parameters()) + list(self.nets.value.parameters())
         self.params = list({id(p): p for p in params}.values())
-        self.lr = self.cfg.lr
+        self.epochs = c.mini_epochs(self.num_envs)
+        self.lr = c.lr
         self.optim = torch.optim.Adam(self.params, lr=self.lr)
 
     @torch.no_grad()
@@ -173,22 +217,28 @@ class PPO:
     def update(self, batch: TensorDict) -> dict[str, float]:
         """One PPO update on a rollout `batch` [N, T] with observation, action, action_log_prob, next/*."""
         with torch.no_grad():
-            self.gae(batch)
+            self.gae(batch)  # advantage, value_target and state_value, in (scaled) reward units
+            if self.cfg.normalize_value:  # the critic's targets and old values in its normalised units
+                stats = self.nets.value_stats
+                stats.update(batch["value_target"].reshape(-1, 1))
+                for key in ("value_target", "state_value"):
+                    batch[key] = (batch[key] - stats.mean) / stats.std()
         flat = batch.reshape(-1)
         n = flat.shape[0]
         mb = max(1, n // self.cfg.minibatches)
-        stats: dict[str, list[torch.Tensor]] = {}
-        for _ in range(self.cfg.epochs):
+        stats_out: dict[str, list[torch.Tensor]] = {}
+        for _ in range(self.epochs):
             perm = torch.randperm(n, device=flat.device)
             for i in range(0, n - mb + 1, mb):
                 out = self._step(flat[perm[i : i + mb]])
                 for k, v in out.items():
-                    stats.setdefault(k, []).append(v)
-            recent = stats["kl"][-self.cfg.minibatches :]
+                    stats_out.setdefault(k, []).append(v)
+            recent = stats_out["kl"][-self.cfg.minibatches :]
             self._adapt_lr(torch.stack(recent).mean().item())  # the one host sync per epoch
         # after the update: the loss must see the normaliser the rollout's log-probs were computed with
         self.obs_norm.update(batch["observation"])
-        result = dict(zip(stats, torch.stack([torch.stack(v).mean() for v in stats.values()]).tolist(), strict=True))
+        values = torch.stack([torch.stack(v).mean() for v in stats_out.values()]).tolist()
+        result = dict(zip(stats_out, values, strict=True))
         result["lr"] = self.lr
         return result
 
@@ -228,16 +278,16 @@ class PPO:
 
     def state_dict(self) -> dict[str, Any]:
         return {
-            "actor": self.actor.state_dict(),
-            "critic": self.critic.state_dict(),
-            "return_norm": self.return_norm.state_dict(),
+            "actor": self.nets.actor.state_dict(),
+            "value": self.nets.value.state_dict(),
+            "reward_fn": self.reward_fn.state_dict(),
             "optim": self.optim.state_dict(),
             "lr": self.lr,
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        self.actor.load_state_dict(state["actor"])
-        self.critic.load_state_dict(state["critic"])
-        self.return_norm.load_state_dict(state["return_norm"])
+        self.nets.actor.load_state_dict(state["actor"])
+        self.nets.value.load_state_dict(state["value"])
+        self.reward_fn.load_state_dict(state["reward_fn"])
         self.optim.load_state_dict(state["optim"])
         self._set_lr(state["lr"])

@@ -1,10 +1,11 @@
 """Entry `python -m src.rl.train`: learn a bimanual policy for one (hand, clip, method, seed).
 
-The loop, written out: collect `horizon` steps from every world -> PPO update (TorchRL GAE + clipped loss)
--> curriculum update -> log -> checkpoint -> (every `eval_every` iterations) ADD-AUC evaluation. It stops
-at `rl.max_iterations` or `rl.max_minutes`, then evaluates the best checkpoint (src/eval/evaluate.py).
-Re-running the same command continues an interrupted run from its `last.pt` (same iteration, curriculum
-and optimiser state); a finished run is not trained again. The last stdout line is the run directory.
+One epoch, written out: collect `horizon` steps from every world -> PPO update (TorchRL GAE + clipped loss)
+-> curriculum update -> log -> checkpoint -> (every `eval_every` epochs) ADD-AUC evaluation. The budget is
+`rl.max_epochs`; `rl.max_minutes` is a safety net that stops the run early (re-run with a larger value to
+go on). Then the best checkpoint is evaluated (src/eval/evaluate.py). Re-running the same command continues
+an interrupted run from its `last.pt` (same epoch, curriculum and optimiser state); a finished run is not
+trained again. The last stdout line is the run directory.
 """
 
 from __future__ import annotations
@@ -20,11 +21,13 @@ from omegaconf import DictConfig, OmegaConf
 
 from src.entry import StageError, stage_main
 from src.rl import checkpoint as ckpt
-from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum
-from src.rl.env import BimanualEnv, make_env
+from src.rl.curriculum import TERMS, ManipTransSchedule, VirtualControllerCurriculum
+from src.rl.env import BimanualEnv
 from src.rl.logger import Logger
-from src.rl.ppo import PPO, PPOConfig
+from src.rl.ppo import PPO
 from src.rl.rollout import collect, make_buffer, profiled
+from src.rl.setup import make_env, ppo_config
+from src.settings import typed
 
 log = logging.getLogger("train")
 
@@ -33,42 +36,51 @@ def job_line(cfg: DictConfig) -> str:
     return f"job hand={cfg.hand.name} clip={cfg.clip.name} method={cfg.method.name} seed={cfg.seed}"
 
 
-def make_curriculum(method: DictConfig):
+def make_curriculum(method: DictConfig, max_epochs: int, episode_steps: int):
     """The method's curriculum state machine, or None."""
     c = OmegaConf.to_container(method.curriculum, resolve=True)
     kind = c.pop("type")
     if kind == "none":
         return None
     if kind == "virtual_controller":
-        return VirtualControllerCurriculum(**c)
+        c.update(max_epochs=max_epochs, episode_steps=episode_steps)
+        return typed(VirtualControllerCurriculum, c, "method.curriculum")
     if kind == "maniptrans":
-        interval, final = c.pop("interval"), c.pop("final")
-        return ManipTransSchedule(final=final, interval=interval, **{k: tuple(v) for k, v in c.items()})
+        return typed(ManipTransSchedule, {**c, "max_epochs": max_epochs}, "method.curriculum")
     raise StageError(f"method.curriculum.type '{kind}' is not one of none, virtual_controller, maniptrans")
 
 
-def apply_curriculum(curriculum, env: BimanualEnv, progress: float, generator: torch.Generator) -> dict[str, float]:
+def apply_curriculum(curriculum, env: BimanualEnv, epoch: int, generator: torch.Generator) -> dict[str, float]:
     """Push the curriculum's current settings into the environment; return them for the log."""
     if isinstance(curriculum, VirtualControllerCurriculum):
         env.set_gains(curriculum.sample(env.num_envs, env.device, generator))
-        return {"kp": curriculum.kp, "kv": curriculum.kv}
-    if isinstance(curriculum, ManipTransSchedule):
-        v = curriculum.values(progress)
+    elif isinstance(curriculum, ManipTransSchedule):
+        v = curriculum.values(epoch)
         env.set_gravity(torch.tensor([0.0, 0.0, -v["gravity"]]))
         env.backend.set_friction_scale(v["friction"])
-        env.maniptrans_eps = (v["eps_finger"], v["eps_pos"], v["eps_rot"])
-        return {"gravity": v["gravity"], "friction": v["friction"]}
-    return {}
+        env.limits = (v["eps_finger"], v["eps_pos"], v["eps_rot"])
+    return curriculum.log() if curriculum is not None else {}
 
 
 def finished_episodes(infos: list[dict]) -> dict[str, torch.Tensor]:
-    """Per finished episode in this rollout: per-step mean reward terms (E, 4), length (E,), failed (E,)."""
+    """The rollout's whole episodes: per finished episode the per-step reward terms (E, 4), length (E,),
+    failed (E,); per reset event (a step at which any ended) the means of the terms (R, 4) and lengths (R,)."""
     done = torch.stack([i["done"] & i["counted"] for i in infos])  # (H, N) whole episodes only
+    episode = torch.stack([i["episode"] for i in infos])  # (H, N, 4)
+    length = torch.stack([i["length"] for i in infos]).float()  # (H, N)
+    count = done.sum(1)  # (H,)
+    event = count > 0
+    per = count.clamp(min=1)[:, None]
+    ends = {k: torch.stack([i[k] for i in infos])[done].float().mean().item() for k in infos[0] if k.startswith("end_")}
     return {
-        "episode": torch.stack([i["episode"] for i in infos])[done].cpu(),
-        "length": torch.stack([i["length"] for i in infos])[done].cpu(),
+        "ends": ends,  # share of the finished episodes that ended for each reason (the rest: the clip's end)
+        "episode": episode[done].cpu(),
+        "length": length[done].cpu(),
         "failed": torch.stack([i["failed"] for i in infos])[done].cpu(),
+        "event_means": ((episode * done[..., None]).sum(1) / per)[event].cpu(),
+        "event_lengths": ((length * done).sum(1) / per[:, 0])[event].cpu(),
         "unstable": torch.stack([i["unstable"] for i in infos]).sum().item(),
+        "nonfinite": torch.stack([i["nonfinite"] for i in infos]).sum().item(),
     }
 
 
@@ -84,10 +96,9 @@ class Trainer:
         self.best_by = best_rule(cfg.rl)
         ckpt.seed_everything(int(cfg.seed))
         self.env = make_env(cfg, int(cfg.rl.num_envs))
-        self.ppo = PPO(
-            self.env.obs_dim, self.env.act_dim, self.env.num_envs, PPOConfig.from_dict(cfg.rl.ppo), self.env.device
-        )
-        self.curriculum = make_curriculum(cfg.method)
+        self.ppo = PPO(self.env.obs_dim, self.env.act_dim, self.env.num_envs, ppo_config(cfg.rl), self.env.device)
+        self.max_epochs = int(cfg.rl.max_epochs)
+        self.curriculum = make_curriculum(cfg.method, self.max_epochs, self.env.T - 1)
         self.gen = torch.Generator().manual_seed(int(cfg.seed))
         self.iteration, self.env_steps, self.wall = 0, 0, 0.0
         self.setup = 0.0  # s spent before training by every process of this run (artifacts, kernel compiles)
@@ -133,24 +144,24 @@ class Trainer:
         cfg, env = self.cfg, self.env
         logger = Logger(self.run_dir, cfg.logger, resume_from=self.iteration if self.iteration else None)
         start, budget = time.perf_counter() - self.wall, 60.0 * float(cfg.rl.max_minutes)
-        self.progress = lambda: max(self.iteration / int(cfg.rl.max_iterations), (time.perf_counter() - start) / budget)
-        settings = apply_curriculum(self.curriculum, env, self.progress(), self.gen)
-        if cfg.env.get("stagger", True):
+        settings = apply_curriculum(self.curriculum, env, self.iteration, self.gen)
+        if cfg.env.stagger:
             env.stagger(self.gen)
         buffer, obs = make_buffer(env, int(cfg.rl.horizon)), env.observe()
         log.info(
-            "training %s: %d worlds, obs %d, actions %d, from iteration %d",
+            "training %s: %d worlds, obs %d, actions %d, epoch %d of %d",
             self.run_dir,
             env.num_envs,
             env.obs_dim,
             env.act_dim,
             self.iteration,
+            self.max_epochs,
         )
         parts: dict[str, float] = {}  # rl.profile: seconds per part of the collection, per iteration
-        stepper, policy, reward_fn = env, self.ppo.act, self.ppo.return_norm
+        stepper, policy, reward_fn = env, self.ppo.act, self.ppo.reward_fn
         if cfg.rl.get("profile", False):
             stepper, policy, reward_fn = profiled(env, policy, reward_fn, parts)
-        while self.iteration < int(cfg.rl.max_iterations) and time.perf_counter() - start < budget:
+        while self.iteration < self.max_epochs and time.perf_counter() - start < budget:
             t0 = time.perf_counter()
             parts.clear()
             obs, infos = collect(stepper, policy, buffer, obs, reward_fn)
@@ -184,7 +195,14 @@ class Trainer:
             logger.log(row)
             if self.iteration % int(cfg.rl.checkpoint_every) == 0:
                 self.save("last")
-        self.finished = self.iteration >= int(cfg.rl.max_iterations) or time.perf_counter() - start >= budget
+        self.finished = self.iteration >= self.max_epochs
+        if not self.finished:
+            log.info(
+                "stopped by rl.max_minutes=%s at epoch %d of %d: re-run with a larger rl.max_minutes to continue",
+                cfg.rl.max_minutes,
+                self.iteration,
+                self.max_epochs,
+            )
         self.save("last")
         if not (self.run_dir / "best.pt").exists():
             self.save("best")
@@ -198,6 +216,7 @@ class Trainer:
         row.update(
             episodes=n,
             unstable=ep["unstable"],
+            nonfinite=ep["nonfinite"],
             lr=update["lr"],
             kl=update["kl"],
             loss_actor=update["loss_actor"],
@@ -209,19 +228,19 @@ class Trainer:
                 episode_task=ep["episode"][:, 0].mean().item(),
                 episode_length=ep["length"].float().mean().item(),
                 failed=ep["failed"].float().mean().item(),
+                **ep["ends"],
             )
             self.recent_task.extend(ep["episode"][:, 0].tolist())
         c = self.curriculum
         if isinstance(c, VirtualControllerCurriculum):
-            names = ("task", "imitation", "bc", "contact")
-            c.record({k: ep["episode"][:, i] for i, k in enumerate(names)}, ep["length"] + 1, self.env.T)
-        if c is not None and c.update(self.iteration, self.progress()):
-            settings = apply_curriculum(c, self.env, self.progress(), self.gen)
+            c.record({k: ep["event_means"][:, i] for i, k in enumerate(TERMS)}, ep["event_lengths"])
+        if c is not None and c.update(self.iteration):
+            apply_curriculum(c, self.env, self.iteration, self.gen)
             # as the reference does on a change of gains: episodes of an easier task don't count toward best
             self.best, self.recent_task = -math.inf, deque(maxlen=100)
         if self.best_by == "task" and len(self.recent_task) >= min(20, self.recent_task.maxlen):
             self._consider_best(sum(self.recent_task) / len(self.recent_task))
-        row["settings"] = settings
+        row["settings"] = c.log() if c is not None else settings
         return row
 
     def _consider_best(self, score: float) -> None:
@@ -233,7 +252,7 @@ class Trainer:
         """Best checkpoints are only meaningful on the final task: the virtual controllers off, ManipTrans's
         gravity, friction and thresholds at their final values (episodes under its easier physics score higher)."""
         c = self.curriculum
-        return c is None or c.settled(self.progress())
+        return c is None or c.settled(self.iteration)
 
     def evaluate(self) -> tuple[float, float]:
         from src.eval.rollout import rollout, score

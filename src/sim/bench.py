@@ -86,7 +86,7 @@ def profile_env(env, steps: int) -> dict[str, float]:
     aliases={"num_envs": "bench.num_envs", "steps": "bench.steps"},
 )
 def main(cfg: DictConfig) -> str:
-    from src.rl.env import make_env
+    from src.rl.setup import make_env
     from src.sim.backends import resolve_backend
 
     n, steps, warmup = int(cfg.bench.num_envs), int(cfg.bench.steps), int(cfg.bench.warmup)

@@ -91,15 +91,11 @@ class SceneLayout:
     obj_qpos: torch.Tensor | None = None  # (8,) the object's DoFs as index tensors (no per-step host copies)
     obj_qvel: torch.Tensor | None = None  # (7,)
     obj_bodies: torch.Tensor | None = None  # (2,) bottom, top
-    obj_mocap: torch.Tensor | None = None  # (2,) mocap index of each part's controller target
-    obj_welds: torch.Tensor | None = None  # (2,) equality index of each part's controller weld
 
     def __post_init__(self) -> None:
         if self.obj is not None and self.obj_qpos is None:
             self.obj_qpos, self.obj_qvel = _index(self.obj.qpos), _index(self.obj.qvel)
             self.obj_bodies = _index(self.obj.bodies)
-            if self.obj.welds is not None:
-                self.obj_mocap, self.obj_welds = _index(self.obj.mocap), _index(self.obj.welds)
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel, hand: HandModel) -> SceneLayout:

@@ -1,22 +1,27 @@
-"""Virtual object controllers: soft weld constraints that pull each object part toward its demonstrated pose.
+"""The virtual object controller: a PD force on each of the object's 7 DoFs toward the next demo frame.
 
-Each part (bottom, top) is welded to a mocap body that is moved along the demonstration, so the controller
-is one of MuJoCo's own constraints: solved implicitly with the contacts at every physics substep, stable at
-any gain the curriculum starts from, and identical on C MuJoCo and MuJoCo Warp. An explicit PD force held
-over a control step cannot do this: once it is stiff enough to hold the object against the hands, it goes
-unstable with a light lid.
+As the reference release drives it (its `--actuate_object`): the object is a free base and a hinge, 7 DoFs
+(3 translations, 3 rotations, the hinge), and every control step each DoF is pulled toward the demo state of
+the frame the step moves to by
 
-Per world, the weld's reference acceleration is `-kv * v - kp * r` (MuJoCo's direct solref `(-kp, -kv)`;
-r is the pose error, v the part's velocity, so kp is in 1/s^2 and kv in 1/s, mass-normalised like a PD on
-the part) and its impedance is `impedance * strength` (strength = kp / kp_init, in [0, 1]). The impedance d
-is how much of the object's own dynamics the constraint overrides: a hand force F moves the part by about
-(1 - d) / (d * kp) * F / m, so the controller weakens smoothly as the curriculum decays both, and with
-zero gains the weld is switched off and the object is free. Gravity compensation, a force at each part's
-centre of mass, scales with the strength too, and so does a feed-forward of the hinge's own damping at the
-demonstrated hinge rate (a light lid's damping torque would otherwise leak through the weld as a lag).
+    f = clip(kp (q* - q) - kv qdot, -force, force)          per DoF, per world
 
-The weld's damping pulls toward zero velocity (mocap bodies do not move in the solver's eyes), which
-makes a moving part lag by kv / kp times its velocity; the mocap target is led by that much.
+in physical units: kp in N/m on the translations and N m/rad on the rotations and the hinge, kv in N s/m and
+N m s/rad, the limit in N and N m. Gravity stays on and nothing compensates it, so an object of mass m held
+by the controller alone sags by m g / kp (12 cm for 1 kg at kp 80) and the hands must carry its weight,
+while a light lid and the object's orientation follow the demo almost rigidly until kp has decayed far.
+
+DoF coordinates are MuJoCo's own: the translation error is world-frame, the rotation error is the rotation
+vector from the current to the target orientation in the body frame (the free joint's angular DoFs are
+body-frame), the hinge error is the angle difference.
+
+Integration: the damping -kv qdot is MuJoCo's own joint damping (`dof_damping`, per world), which the
+implicit-in-velocity integrators (implicitfast, euler) treat implicitly at every substep; an explicit
+damping force of 5 N m s/rad on a lid of 1e-4 kg m^2 would blow up at a 1/120 s step. The stiffness part
+is an applied generalised force computed from the state at the start of the control step and held over
+its substeps, with the force limit applied to the whole PD force: the applied part is
+clip(kp e - kv v, -F, F) + kv v, so that with the damper's -kv v the net force is the clipped PD force.
+With kv/kp about 1/16 s this is stable for any inertia (the explicit step needs dt kp / kv < 2).
 """
 
 from __future__ import annotations
@@ -24,28 +29,41 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import mujoco
-import numpy as np
 import torch
 
 from src import quat
-from src.rl.curriculum import Gains
+from src.sim.backends.base import SimBackend
 
-PARTS = ("bottom", "top")
-MOCAP_PREFIX = "controller/"
-WIDTH = 0.001  # m: solimp width; the impedance is constant beyond 1 mm of error
+NDOF = 7  # 3 translations (world), 3 rotations (body frame), the hinge
+
+
+@dataclass
+class Gains:
+    """Controller gains per world and object DoF. PD: physical units (N/m | N m/rad, N s/m | N m s/rad, N | N m).
+
+    The legacy weld controller (src/sim/weld_controller.py) reads kp and kv as mass-normalised (1/s^2, 1/s)
+    and `strength` (kp relative to its initial value) for its impedance and gravity compensation."""
+
+    kp: torch.Tensor  # (B, 7)
+    kv: torch.Tensor  # (B, 7)
+    force: torch.Tensor  # (B, 7) limit of |f| per DoF
+    strength: torch.Tensor  # (B, 1)
+
+    @classmethod
+    def zeros(cls, num_worlds: int, device: torch.device | str = "cpu") -> Gains:
+        z = torch.zeros(num_worlds, NDOF, device=device)
+        return cls(z, z.clone(), z.clone(), torch.zeros(num_worlds, 1, device=device))
 
 
 @dataclass(frozen=True)
 class ObjectDofs:
-    """Where the object lives in a compiled scene (indices into qpos, qvel, bodies, mocap, equalities)."""
+    """Where the object lives in a compiled scene (indices into qpos, qvel and bodies)."""
 
     qpos: tuple[int, ...]  # 8: root pos (3), root quat wxyz (4), hinge (1)
     qvel: tuple[int, ...]  # 7: root linear vel (world), angular vel (body frame), hinge rate
     bodies: tuple[int, int]  # bottom, top
     masses: tuple[float, float]
     hinge_damping: float  # passive damping of the hinge DoF
-    mocap: tuple[int, int] | None  # mocap index of each part's target, None without controller welds
-    welds: tuple[int, int] | None  # equality index of each part's weld
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel, prefix: str = "object/") -> ObjectDofs:
@@ -55,102 +73,51 @@ class ObjectDofs:
         qvel = tuple(range(root.dofadr[0], root.dofadr[0] + 6)) + (int(hinge.dofadr[0]),)
         bodies = (model.body(f"{prefix}bottom").id, model.body(f"{prefix}top").id)
         masses = tuple(float(model.body_mass[b]) for b in bodies)
-        hinge_damping = float(model.dof_damping[hinge.dofadr[0]])
-        mocap = welds = None
-        if model.nmocap and model.neq:
-            try:
-                mocap = tuple(int(model.body_mocapid[model.body(MOCAP_PREFIX + p).id]) for p in PARTS)
-                welds = tuple(model.equality(MOCAP_PREFIX + p).id for p in PARTS)
-            except KeyError:
-                mocap = welds = None
-        return cls(
-            qpos=qpos, qvel=qvel, bodies=bodies, masses=masses, hinge_damping=hinge_damping, mocap=mocap, welds=welds
-        )
+        return cls(qpos, qvel, bodies, masses, float(model.dof_damping[hinge.dofadr[0]]))
+
+    @property
+    def mass(self) -> float:
+        return sum(self.masses)
 
 
-def add_controller_welds(spec: mujoco.MjSpec, prefix: str = "object/", torque_scale: float = 1.0) -> None:
-    """Add a mocap target per object part and a weld from the part to it, inactive until gains are set.
-
-    `torque_scale` weights the welds' rotation rows against their position rows (MuJoCo's torquescale):
-    hand torques on a small object turn it far more readily than hand forces move it."""
-    for part in PARTS:
-        spec.worldbody.add_body(name=MOCAP_PREFIX + part, mocap=True)
-        spec.add_equality(
-            name=MOCAP_PREFIX + part,
-            type=mujoco.mjtEq.mjEQ_WELD,
-            objtype=mujoco.mjtObj.mjOBJ_BODY,
-            name1=prefix + part,
-            name2=MOCAP_PREFIX + part,
-            active=False,
-            data=_identity_weld(torque_scale),
-        )
+def dof_error(obj: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """(B, 8) state and target (pos, quat wxyz, hinge) -> (B, 7) error q* - q in DoF coordinates."""
+    pos = target[:, :3] - obj[:, :3]
+    rot = quat.to_axis_angle(quat.mul(quat.conj(obj[:, 3:7]), target[:, 3:7]))  # body frame
+    return torch.cat((pos, rot, target[:, 7:] - obj[:, 7:]), dim=-1)
 
 
-def _identity_weld(torque_scale: float) -> list[float]:
-    """Weld data: anchor (3) 0, relative pose (pos 3, quat 4) identity, then the torque scale."""
-    data = [0.0] * mujoco.mjNEQDATA
-    data[6], data[10] = 1.0, torque_scale
-    return data
+def pd_force(error: torch.Tensor, velocity: torch.Tensor, gains: Gains) -> torch.Tensor:
+    """(B, 7) error and DoF velocity -> (B, 7) the reference's PD force clip(kp e - kv v, -force, force)."""
+    f = gains.kp * error - gains.kv * velocity
+    return torch.maximum(torch.minimum(f, gains.force), -gains.force)
 
 
-def part_poses(model: mujoco.MjModel, states: np.ndarray, dofs: ObjectDofs) -> np.ndarray:
-    """(T, 8) object states -> (T, 2, 7) world pose (pos, quat wxyz) of each part's body frame."""
-    data = mujoco.MjData(model)
-    out = np.zeros((len(states), 2, 7))
-    for t, s in enumerate(np.asarray(states, np.float64)):
-        data.qpos[list(dofs.qpos)] = s
-        mujoco.mj_kinematics(model, data)
-        for i, b in enumerate(dofs.bodies):
-            out[t, i, :3], out[t, i, 3:] = data.xpos[b], data.xquat[b]
-    return out
+class PDController:
+    """Writes the PD force of the demo target into a backend every control step (see the module docstring)."""
 
+    kind = "pd"
 
-def pose_velocity(poses: torch.Tensor, dt: float) -> torch.Tensor:
-    """(T, P, 7) poses -> (T, P, 6) linear and angular (world) velocity, central differences."""
-    T = poses.shape[0]
-    if T < 2:
-        return poses.new_zeros(*poses.shape[:-1], 6)
-    nxt, prv = torch.cat((poses[1:], poses[-1:])), torch.cat((poses[:1], poses[:-1]))
-    span = torch.full((T, 1, 1), 2 * dt, device=poses.device)
-    span[0] = span[-1] = dt
-    lin = (nxt[..., :3] - prv[..., :3]) / span
-    ang = quat.to_axis_angle(quat.mul(nxt[..., 3:], quat.conj(prv[..., 3:]))) / span
-    return torch.cat((lin, ang), dim=-1)
+    def __init__(self, backend: SimBackend, dofs: ObjectDofs, targets: torch.Tensor):
+        """`targets` (T, 8): the demo state of each frame (pos, quat wxyz, hinge)."""
+        self.backend, self.dofs = backend, dofs
+        dev = backend.device
+        self.targets = targets.to(dev)
+        self._qpos = torch.as_tensor(dofs.qpos, device=dev)
+        self._qvel = torch.as_tensor(dofs.qvel, device=dev)
+        base = torch.as_tensor(backend.model.dof_damping[list(dofs.qvel)], dtype=torch.float32, device=dev)
+        self._base_damping = base  # (7,) the object's own passive damping (the hinge's)
+        self.gains = Gains.zeros(backend.num_worlds, dev)
+        self.set_gains(self.gains)
 
+    def set_gains(self, gains: Gains) -> None:
+        self.gains = gains
+        self.backend.set_dof_damping(self._qvel, self._base_damping + gains.kv)
 
-def part_gains(gains: Gains) -> tuple[torch.Tensor, torch.Tensor]:
-    """(B, 7) per-DoF gains -> kp, kv (B, 2) per part: the base's mean for the bottom, the hinge's for the top."""
-    kp = torch.stack((gains.kp[:, :6].mean(1), gains.kp[:, 6]), dim=1)
-    kv = torch.stack((gains.kv[:, :6].mean(1), gains.kv[:, 6]), dim=1)
-    return kp, kv
-
-
-def weld_parameters(gains: Gains, impedance: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
-    """-> solref (B, 2, 2) direct (-kp, -kv), solimp (B, 2, 5) constant impedance, active (B, 2) bool, and
-    the lead (B, 2, 1) s of the mocap targets: kv / kp, the lag the weld's damping would leave."""
-    kp, kv = part_gains(gains)
-    active = kp > 0
-    solref = torch.stack((-kp, -kv), dim=-1)
-    d = (impedance * gains.strength).clamp(1e-4, 0.9999).expand_as(kp)  # (B, 2)
-    width = torch.full_like(d, WIDTH)
-    solimp = torch.stack((d, d, width, torch.full_like(d, 0.5), torch.full_like(d, 2.0)), dim=-1)
-    lead = torch.where(active, kv / kp.clamp(min=1e-6), 0.0)[..., None]
-    return solref, solimp, active, lead
-
-
-def mocap_targets(poses: torch.Tensor, velocity: torch.Tensor, lead: torch.Tensor) -> torch.Tensor:
-    """Targets (B, 2, 7) for parts at `poses` (B, 2, 7) moving at `velocity` (B, 2, 6), led by `lead` (B, 2, 1) s."""
-    pos = poses[..., :3] + lead * velocity[..., :3]
-    rot = quat.mul(quat.from_axis_angle(lead * velocity[..., 3:]), poses[..., 3:])
-    return torch.cat((pos, rot), dim=-1)
-
-
-def gravity_compensation(gravity: torch.Tensor, strength: torch.Tensor, dofs: ObjectDofs) -> torch.Tensor:
-    """(B, 2, 3) world forces at the COM of [bottom, top] cancelling `strength` (B, 1) of gravity (3,)."""
-    m = gravity.new_tensor(dofs.masses)  # (2,)
-    return -strength[:, :, None] * m[None, :, None] * gravity.view(-1, 1, 3)
-
-
-def hinge_feedforward(hinge_rate: torch.Tensor, strength: torch.Tensor, dofs: ObjectDofs) -> torch.Tensor:
-    """(B, 1) generalised force on the hinge cancelling `strength` (B, 1) of its damping at `hinge_rate` (B, 1)."""
-    return strength * dofs.hinge_damping * hinge_rate
+    def apply(self, frame: torch.Tensor) -> torch.Tensor:
+        """Pull toward the demo state of `frame` (B,) long; returns the PD force (B, 7) it applies."""
+        b = self.backend
+        obj, vel = b.qpos[:, self._qpos].float(), b.qvel[:, self._qvel].float()
+        f = pd_force(dof_error(obj, self.targets[frame]), vel, self.gains)
+        b.qfrc_applied[:, self._qvel] = (f + self.gains.kv * vel).to(b.qfrc_applied.dtype)
+        return f

@@ -55,6 +55,11 @@ class SimBackend(ABC):
         """Per-world equality constraint softness: solref (B, neq, 2), solimp (B, neq, 5)."""
 
     @abstractmethod
+    def set_dof_damping(self, dofs: torch.Tensor, damping: torch.Tensor) -> None:
+        """Per-world joint damping (N s/m | N m s/rad) of the DoFs `dofs` (n,): damping (B, n). Integrated
+        implicitly by the implicitfast and Euler integrators, so stiff damping stays stable."""
+
+    @abstractmethod
     def unstable(self) -> torch.Tensor:
         """(B,) bool: worlds whose state is non-finite or whose solver buffers overflowed."""
 

@@ -146,6 +146,12 @@ class CpuBackend(SimBackend):
         for m, r, i in zip(self._per_world_models(), ref, imp, strict=True):
             m.eq_solref[:], m.eq_solimp[:] = r, i
 
+    def set_dof_damping(self, dofs: torch.Tensor, damping: torch.Tensor) -> None:
+        idx = torch.as_tensor(dofs).cpu().numpy()
+        d = torch.as_tensor(damping, dtype=torch.float64).cpu().numpy()
+        for m, dw in zip(self._per_world_models(), d, strict=True):
+            m.dof_damping[idx] = dw
+
     def unstable(self) -> torch.Tensor:
         bad = ~np.isfinite(self.state).all(axis=1) | self._reset_by_mujoco
         return torch.from_numpy(np.asarray(bad, bool))

@@ -3,7 +3,7 @@
 The graph holds `substeps` calls of `mujoco_warp.step`; as in C MuJoCo, the sensors are those computed at
 the start of the last substep. After a reset, kinematics and position sensors are recomputed and kept for
 the reset worlds only, so both backends report the same quantities. Model fields that may change at run
-time (gravity, friction, equality softness) are given a per-world leading dimension before capture and
+time (gravity, friction, joint damping, equality softness) are given a per-world leading dimension before capture and
 are only written in place after it (rebinding a field after capture would be silently ignored by the graph).
 """
 
@@ -78,6 +78,7 @@ class WarpBackend(SimBackend):
         self._gravity = t(self.m.opt.gravity).view(num_worlds, 3)
         self._friction = t(self.m.geom_friction).view(num_worlds, model.ngeom, 3)
         self._friction0 = self._friction[0, :, 0].clone()  # (ngeom,)
+        self._damping = t(self.m.dof_damping).view(num_worlds, model.nv)
         self._use_graph = self._wdev.is_cuda if graph is None else graph
         self._step_graph = self._capture(self._step_body)
         self._sense_graph = self._capture(self._sense_body)
@@ -93,7 +94,7 @@ class WarpBackend(SimBackend):
         self.device = torch.device("cuda", wdev.ordinal) if wdev.is_cuda else torch.device("cpu")
         self._wdev = wdev
         with wp.ScopedDevice(wdev):
-            batched = ("geom_friction", "eq_solref", "eq_solimp") if model.neq else ("geom_friction",)
+            batched = ("geom_friction", "dof_damping") + (("eq_solref", "eq_solimp") if model.neq else ())
             self.m = mjw.put_model(model, batch_sizes=dict.fromkeys(batched, num_worlds))
             # a world that needs more line-search iterations still steps; don't print it every step
             self.m.opt.warn_overflow = int(self.m.opt.warn_overflow) & ~int(mjw.OverflowType.LS_ITERATIONS)
@@ -162,6 +163,10 @@ class WarpBackend(SimBackend):
     def set_equality(self, solref: torch.Tensor, solimp: torch.Tensor) -> None:
         self._solref.copy_(torch.as_tensor(solref, dtype=torch.float32, device=self.device))
         self._solimp.copy_(torch.as_tensor(solimp, dtype=torch.float32, device=self.device))
+
+    def set_dof_damping(self, dofs: torch.Tensor, damping: torch.Tensor) -> None:
+        idx = torch.as_tensor(dofs, device=self.device)
+        self._damping[:, idx] = torch.as_tensor(damping, dtype=torch.float32, device=self.device)
 
     def unstable(self) -> torch.Tensor:
         bad = ~(torch.isfinite(self.qpos).all(1) & torch.isfinite(self.qvel).all(1))
