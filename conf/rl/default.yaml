@@ -7,6 +7,8 @@ max_epochs: ${if_cuda:5000,600}  # the budget, in epochs (one rollout + one PPO 
 max_minutes: ${if_cuda:600,15}   # a wall-clock safety net only: training stops there even before max_epochs
 eval_every: ${if_cuda:100,50}  # epochs between deterministic ADD-AUC evaluations (0: only at the end)
 checkpoint_every: 10
+unstable_fraction: 0.5       # training stops with an error when more than this share of the world-steps are
+unstable_epochs: 3           # unstable or non-finite in this many epochs in a row (0: never)
 best_by: task                # best.pt: task (highest mean task reward of the last 100 episodes once the
                              # curriculum has settled, the reference's rule) or eval (highest in-training ADD-AUC)
 profile: false               # log the policy / environment / reward share of each collection (synchronises

@@ -21,7 +21,7 @@ def evaluation_mode(env: BimanualEnv) -> None:
     """Virtual controller off, nominal physics; episodes end only when the object falls (or a world fails)."""
     env.set_gains(Gains.zeros(env.num_envs, env.device))
     env.set_gravity(torch.tensor([0.0, 0.0, -9.81]))
-    env.backend.set_friction_scale(1.0)
+    env.set_friction_scale(1.0)
     env.limits = None
     env.terminations = dataclasses.replace(env.terminations, early_task=0.0, max_errors=(0.0, 0.0, 0.0))
 

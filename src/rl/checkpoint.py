@@ -26,6 +26,8 @@ RESUMABLE_KEYS = (
     "rl.max_minutes",
     "rl.eval_every",
     "rl.checkpoint_every",
+    "rl.unstable_fraction",
+    "rl.unstable_epochs",
     "logger",
     "dry_run",
     "eval",

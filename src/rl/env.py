@@ -102,6 +102,7 @@ class BimanualEnv:
         self.counted = torch.ones(B, dtype=torch.bool, device=dev)  # episode started at frame 0
         self.gravity = torch.tensor(b.model.opt.gravity, dtype=torch.float32, device=dev)
         self.limits: tuple[float, float, float] | None = None  # a curriculum's error limits (finger, pos, rot)
+        self.friction_scale = 1.0
         self.object_controller = None
         if self.layout.obj is not None:
             if self.controller == "weld":
@@ -162,6 +163,35 @@ class BimanualEnv:
     def set_gravity(self, gravity: torch.Tensor) -> None:
         self.gravity = torch.as_tensor(gravity, dtype=torch.float32, device=self.device)
         self.backend.set_gravity(self.gravity)
+
+    def set_friction_scale(self, scale: float) -> None:
+        self.friction_scale = float(scale)
+        self.backend.set_friction_scale(self.friction_scale)
+
+    # ------------------------------------------------------------------------ snapshots (exact resume)
+    EPISODE_STATE = ("t", "steps", "targets", "ep_sums", "counted")
+
+    def state_dict(self) -> dict:
+        """The episodes in flight and the task's settings: with `load_state_dict` the next step is the same."""
+        g = self.object_controller.gains if self.object_controller is not None else None
+        return {
+            "backend": self.backend.state_dict(),
+            "episodes": {k: getattr(self, k).cpu().clone() for k in self.EPISODE_STATE},
+            "gains": None if g is None else {k: getattr(g, k).cpu().clone() for k in ("kp", "kv", "force", "strength")},
+            "gravity": self.gravity.cpu().clone(),
+            "friction_scale": self.friction_scale,
+            "limits": self.limits,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        if state["gains"] is not None:
+            self.set_gains(Gains(**{k: v.to(self.device) for k, v in state["gains"].items()}))
+        self.set_gravity(state["gravity"])
+        self.set_friction_scale(state["friction_scale"])
+        self.limits = state["limits"]
+        self.backend.load_state_dict(state["backend"])
+        for k, v in state["episodes"].items():
+            setattr(self, k, v.to(self.device))
 
     # ------------------------------------------------------------------------------------ the step
     def reset(self, mask: torch.Tensor, start: torch.Tensor | None = None) -> None:

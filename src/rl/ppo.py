@@ -100,7 +100,7 @@ class ReturnNorm(nn.Module):
         super().__init__()
         self.gamma, self.scale, self.normalize = gamma, scale, normalize
         self.stats = RunningNorm(1)
-        self.register_buffer("ret", torch.zeros(num_envs), persistent=False)  # per env: not checkpointed
+        self.register_buffer("ret", torch.zeros(num_envs))  # per env
 
     @torch.no_grad()
     def forward(self, reward: torch.Tensor, done: torch.Tensor) -> torch.Tensor:

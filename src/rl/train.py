@@ -57,7 +57,7 @@ def apply_curriculum(curriculum, env: BimanualEnv, epoch: int, generator: torch.
     elif isinstance(curriculum, ManipTransSchedule):
         v = curriculum.values(epoch)
         env.set_gravity(torch.tensor([0.0, 0.0, -v["gravity"]]))
-        env.backend.set_friction_scale(v["friction"])
+        env.set_friction_scale(v["friction"])
         env.limits = (v["eps_finger"], v["eps_pos"], v["eps_rot"])
     return curriculum.log() if curriculum is not None else {}
 
@@ -105,10 +105,16 @@ class Trainer:
         self.best, self.recent_task = -math.inf, deque(maxlen=100)
         self.eval_env: BimanualEnv | None = None
         self.finished = False
+        self.obs: torch.Tensor | None = None  # the rollout's next observation
+        self.resumed_env: dict | None = None  # the environment's snapshot of the checkpoint resumed from
+        self.unstable_run = 0  # consecutive epochs with too many unstable worlds
 
     # ------------------------------------------------------------------------ checkpoints
-    def state(self) -> dict:
+    def state(self, with_env: bool = True) -> dict:
+        env = {"env": self.env.state_dict(), "obs": self.obs.cpu()} if with_env and self.obs is not None else {}
         return {
+            **env,
+            "unstable_run": self.unstable_run,
             "ppo": self.ppo.state_dict(),
             "iteration": self.iteration,
             "env_steps": self.env_steps,
@@ -135,19 +141,28 @@ class Trainer:
             self.curriculum.load_state_dict(s["curriculum"])
         ckpt.set_rng_state(s["rng"])
         self.gen.set_state(s["generator"])
+        self.unstable_run = s.get("unstable_run", 0)
+        if "env" in s:
+            self.resumed_env = {"env": s["env"], "obs": s["obs"]}
 
     def save(self, name: str) -> None:
-        ckpt.save(self.run_dir / f"{name}.pt", self.state())
+        ckpt.save(self.run_dir / f"{name}.pt", self.state(with_env=name == "last"))
 
     # ----------------------------------------------------------------------------- the loop
     def run(self) -> None:
         cfg, env = self.cfg, self.env
         logger = Logger(self.run_dir, cfg.logger, resume_from=self.iteration if self.iteration else None)
         start, budget = time.perf_counter() - self.wall, 60.0 * float(cfg.rl.max_minutes)
-        settings = apply_curriculum(self.curriculum, env, self.iteration, self.gen)
-        if cfg.env.stagger:
-            env.stagger(self.gen)
-        buffer, obs = make_buffer(env, int(cfg.rl.horizon)), env.observe()
+        if self.resumed_env is None:
+            settings = apply_curriculum(self.curriculum, env, self.iteration, self.gen)
+            if cfg.env.stagger:
+                env.stagger(self.gen)
+            obs = env.observe()
+        else:  # the episodes in flight, the gains each world drew and the next observation, as they were
+            settings = self.curriculum.log() if self.curriculum is not None else {}
+            env.load_state_dict(self.resumed_env["env"])
+            obs = self.resumed_env["obs"].to(env.device)
+        buffer = make_buffer(env, int(cfg.rl.horizon))
         log.info(
             "training %s: %d worlds, obs %d, actions %d, epoch %d of %d",
             self.run_dir,
@@ -165,6 +180,7 @@ class Trainer:
             t0 = time.perf_counter()
             parts.clear()
             obs, infos = collect(stepper, policy, buffer, obs, reward_fn)
+            self.obs = obs
             t1 = time.perf_counter()
             update = self.ppo.update(buffer)
             t2 = time.perf_counter()
@@ -174,6 +190,7 @@ class Trainer:
             self.env_steps += env.num_envs * int(cfg.rl.horizon)
             row = self._bookkeeping(infos, update, settings)
             settings = row["settings"]
+            self._check_stability(row["unstable"] + row["nonfinite"], env.num_envs * int(cfg.rl.horizon))
             row.update(
                 iteration=self.iteration,
                 env_steps=self.env_steps,
@@ -208,6 +225,18 @@ class Trainer:
             self.save("best")
         logger.close()
         self._write_policy_artifact()
+
+    def _check_stability(self, bad: int, world_steps: int) -> None:
+        """Stop with a clear error when more than rl.unstable_fraction of the world-steps were unstable (or
+        non-finite) in rl.unstable_epochs epochs in a row: the physics has diverged, nothing is learned."""
+        fraction, epochs = float(self.cfg.rl.unstable_fraction), int(self.cfg.rl.unstable_epochs)
+        self.unstable_run = self.unstable_run + 1 if bad > fraction * world_steps else 0
+        if epochs and self.unstable_run >= epochs:
+            raise StageError(
+                f"epoch {self.iteration}: {bad} of {world_steps} world-steps unstable or non-finite, over "
+                f"rl.unstable_fraction={fraction} for {epochs} epochs in a row; the physics diverges (check sim.timestep, "
+                f"the controller gains, the hand's gains); stopping (see {self.run_dir / 'log.csv'})"
+            )
 
     def _bookkeeping(self, infos: list[dict], update: dict, settings: dict) -> dict:
         row = step_means(infos, ("reward", "task", "imitation", "bc", "contact", "err_pos", "err_rot", "err_hinge"))

@@ -70,11 +70,12 @@ def profile_env(env, steps: int) -> dict[str, float]:
     for _ in range(steps):
         part("actions+controller", env._apply, a)
         part("physics", env.backend.step)
-        env.t = env.t + 1
+        env.t, env.steps = env.t + 1, env.steps + 1
         s = part("read state", env.read)
         unstable = part("stability check", env.backend.unstable)
         terms = part("rewards", env.reward_terms, s, a)
-        done = part("terminations", env.terminated, s, terms, unstable) | (env.t >= env.T - 1)
+        why = part("terminations", env.terminated, s, terms, unstable)
+        done = torch.stack(list(why.values())).any(0) | (env.t >= env.T - 1)
         part("resets", env.reset, done)
         part("observations", env.observe)
     return {k: v / steps for k, v in parts.items()}

@@ -63,6 +63,15 @@ class SimBackend(ABC):
     def unstable(self) -> torch.Tensor:
         """(B,) bool: worlds whose state is non-finite or whose solver buffers overflowed."""
 
+    @abstractmethod
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """Everything the next step depends on (state, inputs, warm starts, sensors), as CPU tensors: with
+        `load_state_dict` a run continues bit for bit on the same machine (model parameters excluded)."""
+
+    @abstractmethod
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        """Restore what `state_dict` returned, in place (the views stay valid)."""
+
     @property
     def nq(self) -> int:
         return self.model.nq

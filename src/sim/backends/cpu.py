@@ -156,6 +156,16 @@ class CpuBackend(SimBackend):
         bad = ~np.isfinite(self.state).all(axis=1) | self._reset_by_mujoco
         return torch.from_numpy(np.asarray(bad, bool))
 
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        arrays = {"state": self.state, "control": self.control, "sensors": self._sensors}
+        out = {k: torch.from_numpy(v.copy()) for k, v in arrays.items()}
+        out["reset_by_mujoco"] = torch.from_numpy(self._reset_by_mujoco.copy())
+        return out
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        self.state[:], self.control[:], self._sensors[:] = (state[k].numpy() for k in ("state", "control", "sensors"))
+        self._reset_by_mujoco[:] = state["reset_by_mujoco"].numpy()
+
     def close(self) -> None:
         self._rollout.close()
 

@@ -168,6 +168,18 @@ class WarpBackend(SimBackend):
         idx = torch.as_tensor(dofs, device=self.device)
         self._damping[:, idx] = torch.as_tensor(damping, dtype=torch.float32, device=self.device)
 
+    STATE_FIELDS = (
+        "time", "qpos", "qvel", "act", "qacc_warmstart", "ctrl", "qfrc_applied", "xfrc_applied", "eq_active",
+        "mocap_pos", "mocap_quat", "sensordata",
+    )  # fmt: skip
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        return {k: wp.to_torch(getattr(self.d, k)).cpu().clone() for k in self.STATE_FIELDS}
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        for k in self.STATE_FIELDS:
+            wp.to_torch(getattr(self.d, k)).copy_(state[k])
+
     def unstable(self) -> torch.Tensor:
         bad = ~(torch.isfinite(self.qpos).all(1) & torch.isfinite(self.qvel).all(1))
         overflow = getattr(self.d, "overflow", None)
