@@ -15,3 +15,8 @@ solve_marks: [2, 4, 8]   # curves: minutes at which the time-to-solve table read
 solve_bar: 0.8           # curves: ADD-AUC counted as solved
 startup_s: 0.0           # curves: s added to every run's wall time (a one-off kernel build the runs shared)
 squeeze: [0.0, 0.02, 0.04, 0.08]   # squeeze probe: m each wrist is pushed toward the object (one world each)
+collect_to: null         # collect: the results folder runs are copied into (config, thinned log, eval summaries)
+log_rows: 500            # collect: at most this many rows of a training log are kept (evaluated rows always)
+index: results/index.yaml   # report: the index of the result sets it reports
+report: docs/results.md     # report: the page it writes
+readmes: null            # report: folder under which the results folders' README.md go (null: beside the index)

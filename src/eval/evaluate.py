@@ -1,5 +1,6 @@
 """Entry `python -m src.eval.evaluate <run dir or checkpoint>`: ADD-AUC of a trained policy (or of the
-kinematic replay), written as an `eval` artifact in `<run dir>/eval/`.
+kinematic replay), written as an `eval` artifact in `<run dir>/eval/`, with a per-episode CSV and the small
+JSON summary that results folders keep (`src/eval/summary.py`, with the clip's floor).
 
 The run's own `config.yaml` decides the hand, clip and method; command-line overrides choose the
 evaluation settings (`eval.episodes=...`, `eval.checkpoint=last`). The last two lines printed are
@@ -35,6 +36,8 @@ def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.
 
 def evaluate_run(cfg: DictConfig, run_dir: Path, checkpoint: Path | None) -> Path:
     """Roll out `cfg.eval.episodes` episodes, score them, write the eval artifact; return its path."""
+    from src.eval import summary
+    from src.eval.metrics import static_floor
     from src.eval.rollout import rollout, score
     from src.rl.env import make_env
 
@@ -77,6 +80,7 @@ def evaluate_run(cfg: DictConfig, run_dir: Path, checkpoint: Path | None) -> Pat
         "add_auc_std": std,
         "episodes": episodes,
         "tau_max": float(cfg.eval.tau_max),
+        "floor": static_floor(env.task.obj, env.task.part_points, float(cfg.eval.tau_max)),
     }
     prov = Provenance("eval", {"run": OmegaConf.to_container(cfg, resolve=True), "checkpoint": meta["checkpoint"]})
     out = artifacts.save(run_dir / "eval" / f"{name}-eval.npz", "eval", arrays, prov, meta)
@@ -85,6 +89,8 @@ def evaluate_run(cfg: DictConfig, run_dir: Path, checkpoint: Path | None) -> Pat
         w.writerow(["episode", "add_auc", "frames_alive"])
         for i, (a, n) in enumerate(zip(auc.tolist(), alive.sum(1).tolist(), strict=True)):
             w.writerow([i, f"{a:.6f}", n])
+    art = artifacts.load(out, "eval")
+    summary.write(run_dir / "eval" / f"{name}-eval.json", summary.summarise(art, name, meta["floor"]))
     print(f"add_auc={mean:.4f} std={std:.4f} episodes={episodes}", flush=True)
     return out
 

@@ -1,4 +1,4 @@
-"""Entry `python -m src.eval.heatmap [dir]`: every eval artifact under `dir` (default: outputs/), or under
+"""Entry `python -m src.eval.heatmap [dir]`: every eval summary or artifact under `dir` (default: outputs/), or under
 each folder of `eval.sweep_dir=[a,b]`, summarised as the hand x clip ADD-AUC heatmap (one panel per
 method), a grouped bar chart of methods per clip, and the same numbers as Markdown and CSV tables (mean
 and std over seeds, and the minutes of training behind them). Cells without a run say so. A run trained
@@ -23,6 +23,7 @@ from omegaconf import DictConfig, OmegaConf
 from src import artifacts
 from src.artifacts import ArtifactError, write_text_atomic
 from src.entry import StageError, stage_main
+from src.eval import summary
 
 log = logging.getLogger("heatmap")
 PREFERENCE = ("best", "kinematic", "last")  # which eval of a run counts, in order
@@ -31,28 +32,33 @@ GRID = ("methods", "hands", "clips")  # the keys of eval.grid
 
 def collect(root: Path) -> list[dict]:
     """One record per run directory: method (with its run.tag), hand, clip, seed and the ADD-AUC of its
-    preferred eval."""
+    preferred eval, read from the eval summaries (`*-eval.json`, as results folders keep them) or the eval
+    artifacts (`*-eval.npz`) below `root`."""
     per_run: dict[str, dict] = {}
-    for path in sorted(root.rglob("*-eval.npz")):
+    paths = sorted([*root.rglob("*-eval.json"), *root.rglob("*-eval.npz")], key=lambda p: (str(p.parent), p.name))
+    for path in paths:
+        name = path.name.removesuffix(".json").removesuffix(".npz").removesuffix("-eval")
         try:
-            art = artifacts.load(path, "eval")
+            if path.suffix == ".json":
+                s = summary.load(path)
+            else:
+                art = artifacts.load(path, "eval")
+                s = summary.summarise(art, name, art.meta.get("floor"))
         except ArtifactError as e:
             log.warning("skipping %s", e)
             continue
-        m = art.meta
-        rank = PREFERENCE.index(path.stem[:-5]) if path.stem[:-5] in PREFERENCE else len(PREFERENCE)
+        rank = PREFERENCE.index(name) if name in PREFERENCE else len(PREFERENCE)
         key = str(path.parent.parent.resolve())  # evaluate writes into <run dir>/eval/
-        tag = art.provenance.config.get("run", {}).get("run", {}).get("tag") or ""
         if key not in per_run or rank < per_run[key]["rank"]:
             per_run[key] = {
-                "method": f"{m['method']}{tag}",
-                "hand": m["hand"],
-                "clip": m["clip"],
-                "seed": m["seed"],
-                "add_auc": float(art["add_auc"].mean()),
+                "method": f"{s['method']}{s['tag']}",
+                "hand": s["hand"],
+                "clip": s["clip"],
+                "seed": s["seed"],
+                "add_auc": s["add_auc"],
                 "rank": rank,
                 "path": str(path),
-                "train_wall_s": m.get("train_wall_s"),
+                "train_wall_s": s["train_wall_s"],
             }
     return list(per_run.values())
 
@@ -189,7 +195,10 @@ def heatmap(roots: list[Path], out: Path, expected: dict[str, list[str]] | None 
     records = [r for root in roots for r in collect(root)]
     if not records:
         where = ", ".join(map(str, roots))
-        raise StageError(f"{where}: no eval artifacts found (*-eval.npz); run python -m src.eval.evaluate first")
+        raise StageError(
+            f"{where}: no eval summaries or artifacts found (*-eval.json, *-eval.npz); "
+            "run python -m src.eval.evaluate first"
+        )
     records = once_per_seed(records)
     out.mkdir(parents=True, exist_ok=True)
     methods, hands, clips, cells = summarise(records, expected)

@@ -10,6 +10,10 @@ Definition (one place, used by every method, the kinematic baseline included):
     ADD-AUC   = (1 / tau_max) * integral_0^tau_max success(tau) d tau  =  mean_t max(0, 1 - ADD_t / tau_max)
 A frame after an early termination has ADD = inf: it fails at every threshold. ADD-AUC lies in [0, 1] and
 is 1 exactly for a perfect replay. Reported as the mean over episodes (and seeds) with its std.
+
+A clip's floor (`static_floor`) is the ADD-AUC of leaving the object where it starts: achieved state = the
+demo's first frame at every frame. A policy that moves nothing scores about this; results report it beside
+every ADD-AUC.
 """
 
 from __future__ import annotations
@@ -63,3 +67,15 @@ def add_auc(add: torch.Tensor, tau_max: float = TAU_MAX) -> torch.Tensor:
 def thresholds(num: int = 101, tau_max: float = TAU_MAX) -> torch.Tensor:
     """(S,) evenly spaced ADD thresholds from 0 to tau_max, for plotting and the eval artifact."""
     return torch.linspace(0.0, tau_max, num)
+
+
+def static_floor(target: torch.Tensor, part_points: torch.Tensor, tau_max: float = TAU_MAX) -> float:
+    """The clip's floor: ADD-AUC of the object held at its first demonstrated state for all T frames.
+
+    target (T, 8) demonstrated object states (pos, quat wxyz, hinge), part_points (N, P, 3). Scored as an
+    evaluation is (`src.eval.rollout.score`), with every frame alive. A simulated object left on its support
+    settles by a fraction of a millimetre, so such a rollout scores slightly below this."""
+    held = target[:1].expand_as(target)
+    alive = torch.ones(target.shape[0], dtype=torch.bool, device=target.device)
+    frame = frame_add(add_per_part(held, target, part_points), alive)
+    return float(add_auc(frame, tau_max))
