@@ -21,6 +21,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from src import artifacts
@@ -29,6 +30,7 @@ from src.entry import StageError, stage_main
 from src.eval import summary
 
 log = logging.getLogger("collect")
+RUN_KEYS = ("method.name", "hand.name", "clip.name", "seed")
 
 
 def run_dirs(root: Path) -> list[Path]:
@@ -36,6 +38,18 @@ def run_dirs(root: Path) -> list[Path]:
     if (root / "config.yaml").is_file():
         return [root]
     return sorted(p.parent for p in root.rglob("config.yaml"))
+
+
+def run_config(run: Path) -> DictConfig:
+    """A run directory's config.yaml; StageError when it is not a training run's resolved config."""
+    path = run / "config.yaml"
+    try:
+        cfg = OmegaConf.load(path)
+    except yaml.YAMLError as e:
+        raise StageError(f"{path}: not readable YAML ({' '.join(str(e).split())})") from None
+    if not isinstance(cfg, DictConfig) or any(OmegaConf.select(cfg, k) is None for k in RUN_KEYS):
+        raise StageError(f"{path}: not a run's config (it needs {', '.join(RUN_KEYS)})")
+    return cfg
 
 
 def run_name(cfg: DictConfig) -> str:
@@ -102,7 +116,7 @@ class Floors:
 
 def collect_run(run: Path, dest: Path, max_rows: int, floors: Floors) -> Path:
     """One run directory -> `dest/<run name>/`; returns that folder."""
-    run_cfg = OmegaConf.load(run / "config.yaml")
+    run_cfg = run_config(run)
     to = dest / run_name(run_cfg)
     to.mkdir(parents=True, exist_ok=True)
     if to.resolve() != run.resolve():
@@ -132,7 +146,7 @@ def collect(root: Path, dest: Path, max_rows: int, base: DictConfig) -> list[Pat
         raise StageError(f"{root}: no run directory (a folder with config.yaml) in or below it")
     floors, done = Floors(base), {}
     for run in runs:
-        name = run_name(OmegaConf.load(run / "config.yaml"))
+        name = run_name(run_config(run))
         if name in done:
             raise StageError(f"{run}: the same run ({name}) as {done[name]}; give runs of other settings a run.tag")
         done[name] = run

@@ -5,7 +5,7 @@ Wall time counts from the start of the training command, setup included (artifac
 the log's `total_s`). Also the time-to-solve table: per run, the last ADD-AUC evaluated by 2, 4 and 8
 minutes and the first minute at which ADD-AUC reached 0.8 (`eval.solve_marks`, `eval.solve_bar`).
 `eval.startup_s` adds a one-off cost that the runs shared but their logs do not hold (the first kernel
-build on a fresh GPU machine, which `scripts/device/solve.sh` times before it starts the runs).
+build on a fresh GPU machine, as a kernel build the runs shared before they started).
 Writes `<dir>/figures/curves.png` and `<dir>/figures/time-to-solve.md`; prints the table, then the
 figure's path last."""
 

@@ -46,7 +46,7 @@ dup=$(printf '%s\n' "${parts[@]##*/}" | sort | uniq -d | head -n 1)
 if [[ -n ${CARRY_RECUT:-} ]] || ! fits; then
   ((last_room > 0)) || { echo "fit-carry.sh: the working tree and outputs/devcache leave no room for the" \
     "wheels in the last call ($((tree / 1024)) + $((carried / 1024)) KiB of $((limit / 1024))); drop stale" \
-    "keys from outputs/devcache (scripts/device/README.md)" >&2; exit 1; }
+    "keys from outputs/devcache (ops/device/README.md)" >&2; exit 1; }
   work=$(mktemp -d .devwhl/recut.XXXX)
   trap 'rm -rf "$work"' EXIT
   mkdir "$work/new" "$work/old"

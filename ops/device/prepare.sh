@@ -31,4 +31,4 @@ tar czf outputs/devkernels.tmp.tar.gz -C outputs/devkernels --exclude='*.cu' --e
   && mv outputs/devkernels.tmp.tar.gz outputs/devkernels.tar.gz
 du -sh outputs/devkernels.tar.gz
 # the last staging call carries the wheels' last part beside all of this: check that it fits the 64 MiB
-if compgen -G ".devwhl/p*/install.sh" > /dev/null; then bash scripts/device/fit-carry.sh; fi
+if compgen -G ".devwhl/p*/install.sh" > /dev/null; then bash ops/device/fit-carry.sh; fi

@@ -16,14 +16,14 @@ out=${OUT:-outputs/device}; mkdir -p "$out"; : > "$out/build.txt"
 SECONDS=0
 for h in $hands; do  # one after another, so the modules both hands use compile once
   start=$SECONDS
-  bash scripts/device/build.sh $h ${clips%% *} || exit 1
+  bash ops/device/build.sh $h ${clips%% *} || exit 1
   echo "kernel build and scene ($h): $((SECONDS - start)) s" | tee -a "$out/build.txt"
 done
 pairs=(); for h in $hands; do for c in $clips; do pairs+=("$h:$c"); done; done
-bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/build.txt" || exit 1
+bash ops/device/artifacts.sh "${pairs[@]}" | tee -a "$out/build.txt" || exit 1
 export ARTIFACTS_READY=1
 train_min=$(python -c "print(round(max(0.5, $minutes - $SECONDS / 60), 2))") || exit 1
 echo "training budget per run: $train_min min" | tee -a "$out/build.txt"
 specs=()
 for h in $hands; do for c in $clips; do for m in $methods; do specs+=("$m:$c:$h"); done; done; done
-bash scripts/device/train.sh "$train_min" "${specs[@]}"
+bash ops/device/train.sh "$train_min" "${specs[@]}"

@@ -1,14 +1,19 @@
-"""The device scripts' run naming (scripts/device/tags.sh), run through bash as train.sh sources it."""
+"""The device scripts (ops/device): run naming (tags.sh, run through bash as train.sh sources it), fitting
+the carried parts (fit-carry.sh) and collecting a call's runs (collect.sh). Not in the default test run:
+`python -m pytest ops/tests`."""
 
 from __future__ import annotations
 
 import gzip
+import json
+import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
-TAGS = Path(__file__).resolve().parents[1] / "scripts" / "device" / "tags.sh"
+TAGS = Path(__file__).resolve().parents[1] / "device" / "tags.sh"
 
 
 def bash(call: str) -> str:
@@ -45,8 +50,8 @@ def fake_checkout(root: Path, first_kib: int, last_kib: int, cache_kib: int) -> 
     """A git checkout with the device script, two staged wheel parts and a devcache, sizes in KiB.
 
     Returns the wheels' bundle: the parts joined in the order the machine joins them."""
-    (root / "scripts" / "device").mkdir(parents=True)
-    (root / "scripts" / "device" / "fit-carry.sh").write_text(FIT.read_text())
+    (root / "ops" / "device").mkdir(parents=True)
+    (root / "ops" / "device" / "fit-carry.sh").write_text(FIT.read_text())
     (root / ".gitignore").write_text(".devwhl/\noutputs/\n")
     bundle = b""
     for i, (folder, name, kib) in enumerate([("p1", "part.00", first_kib), ("p2", "part.01", last_kib)]):
@@ -64,7 +69,7 @@ def fake_checkout(root: Path, first_kib: int, last_kib: int, cache_kib: int) -> 
 
 def fit_carry(root: Path, stdin: str = "", **extra: str) -> subprocess.CompletedProcess:
     env = {"PATH": "/usr/bin:/bin", "CARRY_LIMIT_MIB": "1", "CARRY_SLACK_KIB": "0", **extra}
-    script = str(root / "scripts/device/fit-carry.sh")
+    script = str(root / "ops/device/fit-carry.sh")
     return subprocess.run(["bash", script], input=stdin, capture_output=True, text=True, env=env)
 
 
@@ -82,7 +87,7 @@ def joined(root: Path) -> bytes:
 
 def carried_kib(root: Path, folder: str, last: bool) -> float:
     """KiB one staging call carries: the checkout's tracked files, its folder, and for the last the artifacts."""
-    files = [root / "scripts/device/fit-carry.sh", root / ".gitignore", *(root / ".devwhl" / folder).iterdir()]
+    files = [root / "ops/device/fit-carry.sh", root / ".gitignore", *(root / ".devwhl" / folder).iterdir()]
     if last:
         files += [root / "outputs/devcache/a.npz", root / "outputs/devkernels.tar.gz"]
     return sum(f.stat().st_size for f in files) / 1024
@@ -139,17 +144,29 @@ def test_fit_carry_leaves_fitting_parts_alone_and_refuses_what_cannot_fit(tmp_pa
 
 
 COLLECT = TAGS.parent / "collect.sh"
+ROOT = TAGS.parents[2]
+LOG = "iteration,add_auc\n1,\n2,0.5\n"
 
 
-def fake_run(run: Path) -> None:
-    """A run directory as training leaves it: config, log, eval summaries and checkpoints."""
+def fake_run(run: Path, method: str, hand: str, clip: str, seed: int, tag: str = "") -> None:
+    """A run directory as training leaves it: config, log, eval summaries and artifacts, checkpoints."""
     (run / "eval").mkdir(parents=True)
-    for name in ["config.yaml", "log.csv", "best.pt", "eval/best-eval.csv", "eval/best-eval.npz"]:
+    config = {"method": {"name": method}, "hand": {"name": hand}, "clip": {"name": clip}, "seed": seed}
+    (run / "config.yaml").write_text(json.dumps({**config, "run": {"tag": tag}}))  # JSON is YAML
+    (run / "log.csv").write_text(LOG)
+    auc = [0.5, 0.7]
+    s = {"schema": "eval-summary/1", "method": method, "tag": tag, "hand": hand, "clip": clip, "seed": seed}
+    s |= {"checkpoint": "best", "iteration": 2, "env_steps": 64, "train_wall_s": 1.0, "episodes": 2, "tau_max": 0.1}
+    s |= {"add_auc": 0.6, "add_auc_std": 0.1, "floor": 0.4, "episode_add_auc": auc, "episode_frames_alive": [5, 5]}
+    (run / "eval" / "best-eval.json").write_text(json.dumps(s))
+    for name in ["best.pt", "eval/best-eval.npz", "eval/best-eval.csv"]:
         (run / name).write_text(name)
 
 
 def collect(src: Path | str, dest: Path, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run(["bash", str(COLLECT), str(src), str(dest)], cwd=cwd, capture_output=True, text=True)
+    # this Python first (it has the project's packages), and src.eval.collect wherever the call runs
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ['PATH']}", "PYTHONPATH": str(ROOT)}
+    return subprocess.run(["bash", str(COLLECT), str(src), str(dest)], cwd=cwd, capture_output=True, text=True, env=env)
 
 
 def collected(dest: Path) -> set[str]:
@@ -158,32 +175,32 @@ def collected(dest: Path) -> set[str]:
 
 def test_collect_takes_a_device_calls_archive_or_a_run_directory(tmp_path):
     call = tmp_path / "call"
-    fake_run(call / "outputs/runs/default/allegro/lidbox-0-100/ours/seed1")
+    fake_run(call / "outputs/runs/default/allegro/lidbox-0-100/ours/seed1", "ours", "allegro", "lidbox-0-100", 1)
     subprocess.run(["tar", "czf", "runs.tar.gz", "outputs"], cwd=call, check=True)
     (call / "gpu.txt").write_text("NVIDIA H100\n")
     r = collect(call, tmp_path / "from-call")
     assert r.returncode == 0, r.stderr
     run = "ours-allegro-lidbox-0-100-seed1"
-    kept = {f"{run}/config.yaml", f"{run}/log.csv.gz", f"{run}/eval/best-eval.csv", f"{run}/eval/best-eval.npz"}
-    assert collected(tmp_path / "from-call") == kept | {"gpu.txt"}  # no checkpoint
-    assert gzip.decompress((tmp_path / "from-call" / run / "log.csv.gz").read_bytes()) == b"log.csv"
+    kept = {f"{run}/config.yaml", f"{run}/log.csv.gz", f"{run}/eval/best-eval.json"}
+    assert collected(tmp_path / "from-call") == kept | {"gpu.txt"}  # no checkpoint, no eval arrays
+    assert gzip.decompress((tmp_path / "from-call" / run / "log.csv.gz").read_bytes()) == LOG.encode()
     local = tmp_path / "outputs/runs/default/inspire/lidbox-0-100/objdex/seed0-slow"
-    fake_run(local)
+    fake_run(local, "objdex", "inspire", "lidbox-0-100", 0, tag="-slow")
     r = collect(f"{local}/", tmp_path / "from-run")
     assert r.returncode == 0, r.stderr
     run = "objdex-inspire-lidbox-0-100-seed0-slow"
     assert collected(tmp_path / "from-run") == {k.replace("ours-allegro-lidbox-0-100-seed1", run) for k in kept}
-    r = collect(tmp_path, tmp_path / "none")
+    r = collect(tmp_path / "nowhere", tmp_path / "none")
     assert r.returncode == 2 and "runs.tar.gz" in r.stderr and "config.yaml" in r.stderr
 
 
 def test_collect_names_a_run_given_by_a_relative_path(tmp_path):
     method = tmp_path / "outputs/runs/default/schunk/lidbox-0-300/ours"
-    fake_run(method / "seed1")
+    fake_run(method / "seed1", "ours", "schunk", "lidbox-0-300", 1)
     r = collect("seed1//", tmp_path / "out", cwd=method)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "out/ours-schunk-lidbox-0-300-seed1/config.yaml").is_file()
     (tmp_path / "elsewhere").mkdir()
-    (tmp_path / "elsewhere/config.yaml").write_text("x")  # a config, but not in a run directory
+    (tmp_path / "elsewhere/config.yaml").write_text("x")  # a config, but not a run's
     r = collect(tmp_path / "elsewhere", tmp_path / "no")
-    assert r.returncode == 2 and "not a run directory" in r.stderr
+    assert r.returncode != 0 and "not a run's config" in r.stderr

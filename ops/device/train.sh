@@ -7,7 +7,7 @@
 # Each run logs to its run directory; the CSV logs, one combined stdout log and eval summaries go to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
-source scripts/device/tags.sh
+source ops/device/tags.sh
 minutes=$1; shift
 out=${OUT:-outputs/device}; mkdir -p "$out"
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
@@ -15,8 +15,8 @@ nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
 # timed budget and set ARTIFACTS_READY)
 pairs=(); for spec in "$@"; do IFS=: read -r _ clip hand _ <<< "$spec"; pairs+=("${hand:-allegro}:$clip"); done
 if [[ -z ${ARTIFACTS_READY:-} ]]; then
-  bash scripts/device/kernels.sh | tee -a "$out/train.log" || exit 1
-  bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/train.log" || exit 1
+  bash ops/device/kernels.sh | tee -a "$out/train.log" || exit 1
+  bash ops/device/artifacts.sh "${pairs[@]}" | tee -a "$out/train.log" || exit 1
 fi
 stamp=$(mktemp); trap 'rm -f "$stamp"' EXIT  # this call's runs are those written after it
 pids=()

@@ -1,4 +1,4 @@
-# Names for a train.sh run from its per-run Hydra overrides (sourced by train.sh; tests/test_device_scripts.py).
+# Names for a train.sh run from its per-run Hydra overrides (sourced by train.sh; ops/tests/test_device_scripts.py).
 #   run_tag "<overrides>": the run.tag, each override's last key and its value ("a.b.early_task=0.5" ->
 #     -early_task_0.5), empty for none. seed= makes no tag: the run directory already says seed<N>, and
 #     seeds of one method must stay one method for the heatmap.

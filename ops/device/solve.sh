@@ -12,7 +12,7 @@ cd "$(dirname "$0")/../.."
 clips=$1; minutes=${2:-8}; methods=${3:-"ours task_aux objdex"}; hand=${4:-allegro}
 out=${OUT:-outputs/device}; mkdir -p "$out"
 SECONDS=0
-bash scripts/device/build.sh $hand ${clips%% *} /tmp/compile.log || exit 1
+bash ops/device/build.sh $hand ${clips%% *} /tmp/compile.log || exit 1
 compile_s=$SECONDS
 echo "kernel build and scene ($hand, ${clips%% *}, first build on this machine): ${compile_s} s" | tee "$out/solve.txt"
 specs=()
@@ -21,11 +21,11 @@ for c in $clips; do for m in $methods; do
   specs+=("${m%%@*}:$c:$hand:${overrides//@/ }")
 done; done
 pairs=(); for c in $clips; do pairs+=("$hand:$c"); done
-bash scripts/device/artifacts.sh "${pairs[@]}" | tee -a "$out/solve.txt" || exit 1
+bash ops/device/artifacts.sh "${pairs[@]}" | tee -a "$out/solve.txt" || exit 1
 export ARTIFACTS_READY=1
 compile_s=$SECONDS  # the startup the curves count: kernel build and artifacts
 train_min=$(python -c "print(round(max(0.5, $minutes - $compile_s / 60), 2))")
 echo "training budget per run: $train_min min" | tee -a "$out/solve.txt"
-EXTRA="${EXTRA:-rl.eval_every=10}" bash scripts/device/train.sh "$train_min" "${specs[@]}"
+EXTRA="${EXTRA:-rl.eval_every=10}" bash ops/device/train.sh "$train_min" "${specs[@]}"
 # the table (the curves figure is redrawn here from the logs in logs.tar.gz)
 python -m src.eval.curves outputs/runs eval.startup_s=$compile_s | tee -a "$out/solve.txt"
