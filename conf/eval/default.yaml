@@ -20,3 +20,5 @@ log_rows: 500            # collect: at most this many rows of a training log are
 index: results/index.yaml   # report: the index of the result sets it reports
 report: docs/results.md     # report: the page it writes
 readmes: null            # report: folder under which the results folders' README.md go (null: beside the index)
+headline: README.md      # report: the README whose headline block it rewrites (null: none)
+headline_out: null       # report: write that README elsewhere instead (null: in place)

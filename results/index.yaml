@@ -1,0 +1,629 @@
+# The index of the current results: `python -m src.eval.report` reads it and the files it names, and writes
+# docs/results.md, a README.md in every folder listed here and the headline table of the top-level README.
+# A folder is one batch: runs or benchmark logs made by one command on one machine. Every number on those
+# pages comes from the folders' files (eval summaries, training logs, benchmark logs, run configs), none from
+# here. `git` is the commit that added a folder (the code that ran is at or before it); `sharing` counts the
+# runs that shared the card; `startup` names a file whose "<what>: <seconds> s" line is a one-off build the
+# runs' wall times do not hold.
+
+recipes:
+  weld: >-
+    the method up to git 5260e2b: each object part is held to its demonstrated pose by a MuJoCo weld (the
+    virtual object controller), whose strength `ours` decays on a reward-gated curriculum that is also
+    paced to end by a fixed share of the budget; training ends episodes early on a low task reward and on
+    the object and keypoint errors (`maniptrans` keeps its own schedule)
+
+solve_marks: [2, 4]
+solve_bar: 0.8
+
+headline:              # README's table: throughput on this card and the comparison's cells of this hand
+  bench: throughput
+  card: NVIDIA H200
+  worlds: 16384
+  bench_clip: lidbox-0-300
+  grid: comparison
+  hand: allegro
+
+folders:
+  bench-cpu-2026-12-20:
+    card: CPU, 2 cores
+    date: '2026-12-20'
+    git: f1a1405
+    recipe: weld
+    command:
+    - python -m src.sim.bench hand=allegro clip=lidbox-0-300 sim=cpu num_envs=16 steps=100
+    - python -m src.sim.bench hand=allegro clip=lidbox-0-300 sim=cpu num_envs=64 steps=100
+    - python -m src.sim.bench hand=allegro clip=lidbox-0-300 sim=cpu num_envs=64 steps=100 env.terminations.early_task=0
+      env.terminations.max_keypoint_error=0 env.terminations.max_object_error=0
+    budget: '100 control steps after 10 of warm-up'
+    note: Allegro, the long clip's lidbox, two runs of each on a 2-core CPU, whose speed varies by about a fifth
+      from run to run. The limits-off runs turn the early endings off.
+  bench-h100-2026-12-14:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-14'
+    git: bddef98
+    recipe: weld
+    command:
+    - python -m src.sim.bench hand=allegro clip=lidbox-0-300 sim=warp num_envs=8192 steps=100
+    - python -m src.sim.bench hand=allegro clip=lidbox-0-300 sim=warp num_envs=16384 steps=100
+    - python -m src.retarget.bench dex=false retarget.device=cuda sim=warp
+    budget: '100 control steps after 10 of warm-up'
+    note: Allegro, the long clip's lidbox, with code from before the episode limits on object and keypoint errors
+      and before fingertip distances became one matrix product per part. `retarget-gpu.txt` times retargeting and
+      replay on the card (docs/retarget.md).
+  bench-h200-2026-12-20:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: ed29f3d
+    recipe: weld
+    command:
+    - python -m src.sim.bench hand=allegro clip=lidbox-0-300 sim=warp num_envs=8192 steps=100
+    - python -m src.sim.bench hand=allegro clip=lidbox-0-300 sim=warp num_envs=16384 steps=100
+    budget: '100 control steps after 10 of warm-up'
+    note: Allegro, the long clip's lidbox. The kernels were compiled beforehand and loaded.
+  comparison/cpu-2026-12-14-hands:
+    card: CPU, 2 cores
+    date: '2026-12-14'
+    git: 7f98d19
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hand=inspire,schunk clip=lidbox-0-100,lidbox-0-300 method=kinematic seed=0
+    note: The `kinematic` replays of Schunk and Inspire (no training), on the CPU's C MuJoCo twin.
+  comparison/cpu-2026-12-14-inspire-maniptrans:
+    card: CPU, 2 cores
+    date: '2026-12-14'
+    git: fa5ce57
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=maniptrans seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    - python -m src.eval.evaluate outputs/runs/default/inspire/lidbox-0-100/maniptrans/seed0 eval.checkpoint=last
+    note: 'One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it. The comparison counts this run''s last checkpoint: its best was picked by the rule of that
+      day, under the ManipTrans schedule''s raised friction, and that evaluation is in git history (5260e2b) only;
+      best checkpoints now wait for the schedule to settle.'
+  comparison/cpu-2026-12-14-schunk-maniptrans:
+    card: CPU, 2 cores
+    date: '2026-12-14'
+    git: a115045
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=maniptrans seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    - python -m src.rl.train hand=schunk clip=lidbox-0-300 method=maniptrans seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=50
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-15-inspire-ours:
+    card: CPU, 2 cores
+    date: '2026-12-15'
+    git: 48f3f3d
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=ours seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-15-inspire-taskaux:
+    card: CPU, 2 cores
+    date: '2026-12-15'
+    git: 9f8e849
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=task_aux seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-15-schunk-objdex:
+    card: CPU, 2 cores
+    date: '2026-12-15'
+    git: f269ee9
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=objdex seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-15-schunk-ours:
+    card: CPU, 2 cores
+    date: '2026-12-15'
+    git: 455d4c0
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=ours seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-15-schunk-taskaux:
+    card: CPU, 2 cores
+    date: '2026-12-15'
+    git: d69d7dc
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=task_aux seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-inspire-objdex:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: 422a07f
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=objdex seed=0 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-schunk-maniptrans-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: ef6b188
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=maniptrans seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-schunk-objdex-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: c3e69af
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=objdex seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-schunk-objdex-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: 9365bc7
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=objdex seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-schunk-ours-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: 77662dc
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=ours seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-schunk-ours-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: 9a3dae1
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=ours seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-schunk-taskaux-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: b816f93
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=task_aux seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-17-schunk-taskaux-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-17'
+    git: 9057e8b
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=task_aux seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-maniptrans-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: c315a38
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=maniptrans seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-maniptrans-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: d1c03b8
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=maniptrans seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-objdex-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: '0647056'
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=objdex seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-objdex-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: 5b5229e
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=objdex seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-ours-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: a422649
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=ours seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-ours-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: 38243f1
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=ours seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-taskaux-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: 812888d
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=task_aux seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-inspire-taskaux-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: 14698af
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-100 method=task_aux seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-schunk-maniptrans-long-seed1:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: be72c76
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-300 method=maniptrans seed=1 sim=cpu rl.num_envs=64 rl.max_minutes=50
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-18-schunk-maniptrans-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-18'
+    git: 5d2de5d
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-100 method=maniptrans seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=60
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/cpu-2026-12-19-schunk-maniptrans-long-seed2:
+    card: CPU, 2 cores
+    date: '2026-12-19'
+    git: 06798dd
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=schunk clip=lidbox-0-300 method=maniptrans seed=2 sim=cpu rl.num_envs=64 rl.max_minutes=50
+      rl.max_iterations=100000 rl.eval_every=100
+    note: One run at a time on a 2-core CPU with the C MuJoCo twin (`mujoco.rollout`), because no GPU machine was
+      available for it.
+  comparison/h100-2026-12-14-defaults:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-14'
+    git: 89c63ac
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=6 hand=allegro clip=lidbox-0-100,lidbox-0-300
+      method=ours,task_aux,objdex seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=4.93 rl.eval_every=20
+    sharing: 6
+    startup: solve.txt
+    note: Six runs side by side on a fresh machine, after it built the kernels (`solve.txt`, counted into the minutes).
+  comparison/h100-2026-12-14-maniptrans-kinematic:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-14'
+    git: bddef98
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=4 hand=allegro clip=lidbox-0-100,lidbox-0-300
+      method=maniptrans,kinematic seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=2.5 rl.eval_every=10
+    sharing: 4
+    note: The `maniptrans` and `kinematic` runs of the first H100 call with welds, before training ended episodes
+      on the object and keypoint errors, which neither uses (`maniptrans` keeps its own schedule, `kinematic` learns
+      nothing). The two learners shared the card with the two replays; the call's other runs used earlier defaults
+      and are in git history.
+  comparison/h100-2026-12-15-inspire-maniptrans-long:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-15'
+    git: fc8848e
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-300 method=maniptrans seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=3.07
+      rl.eval_every=20
+    note: Alone on the card, on the machine of the six-run call of the same day.
+  comparison/h100-2026-12-15-long:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-15'
+    git: fc8848e
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=6 hand=inspire,schunk clip=lidbox-0-300
+      method=ours,task_aux,objdex seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=6.03 rl.eval_every=20
+    sharing: 6
+    note: Six runs side by side; the kernels were compiled beforehand on a CPU (`python -m src.sim.prebuild`) and
+      loaded.
+  comparison/h200-2026-12-20-allegro-long-seeds:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: 056efa7
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=6 hand=allegro clip=lidbox-0-300 method=ours,task_aux,objdex
+      seed=1,2 sim=warp rl.num_envs=4096 rl.max_minutes=4.93 rl.eval_every=20
+    sharing: 6
+  comparison/h200-2026-12-20-allegro-maniptrans-seeds:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: 056efa7
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=4 hand=allegro clip=lidbox-0-100,lidbox-0-300
+      method=maniptrans seed=1,2 sim=warp rl.num_envs=4096 rl.max_minutes=2.5 rl.eval_every=10
+    sharing: 4
+    note: Four `maniptrans` runs side by side, where seed 0 shared its card with two replays that train nothing,
+      so these made fewer iterations in the same minutes.
+  comparison/h200-2026-12-20-allegro-short-seeds:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: 056efa7
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=6 hand=allegro clip=lidbox-0-100 method=ours,task_aux,objdex
+      seed=1,2 sim=warp rl.num_envs=4096 rl.max_minutes=4.93 rl.eval_every=20
+    sharing: 6
+  comparison/h200-2026-12-20-inspire-maniptrans-long-seed1:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: 056efa7
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-300 method=maniptrans seed=1 sim=warp rl.num_envs=4096 rl.max_minutes=3.07
+      rl.eval_every=20
+  comparison/h200-2026-12-20-inspire-maniptrans-long-seed2:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: ed29f3d
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=inspire clip=lidbox-0-300 method=maniptrans seed=2 sim=warp rl.num_envs=4096 rl.max_minutes=3.07
+      rl.eval_every=20
+  comparison/h200-2026-12-20-long-seed1:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: 056efa7
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=6 hand=inspire,schunk clip=lidbox-0-300
+      method=ours,task_aux,objdex seed=1 sim=warp rl.num_envs=4096 rl.max_minutes=6.03 rl.eval_every=20
+    sharing: 6
+  comparison/h200-2026-12-20-long-seed2:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: ed29f3d
+    recipe: weld
+    command:
+    - python -m src.rl.train -m hydra/launcher=joblib hydra.launcher.n_jobs=6 hand=inspire,schunk clip=lidbox-0-300
+      method=ours,task_aux,objdex seed=2 sim=warp rl.num_envs=4096 rl.max_minutes=6.03 rl.eval_every=20
+    sharing: 6
+  h100-2026-12-14-terms:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-14'
+    git: 564a3b3
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=3.88
+      rl.eval_every=20 env.terminations.early_task=0.5 env.terminations.max_object_error=0.05 env.terminations.max_keypoint_error=0.08
+      method.curriculum.pace=true run.tag=-early_task_0.5_max_object_error_0.05_max_keypoint_error_0.08_pace_true
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=3.88
+      rl.eval_every=20 env.terminations.early_task=0.5 env.terminations.max_object_error=0 env.terminations.max_keypoint_error=0
+      method.curriculum.pace=true run.tag=-early_task_0.5_pace_true
+    sharing: 2
+    startup: solve.txt
+    note: Two variants side by side on a fresh machine, after it built the kernels (`solve.txt`, counted into the
+      minutes); start both commands together.
+  h200-2026-12-20-ours-alone:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: ed29f3d
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=8192 rl.max_minutes=6.4
+      rl.eval_every=20
+    note: Alone on the card, kernels compiled beforehand on a CPU and loaded. It ran with 8192 worlds, the GPU default
+      until the tuning runs.
+  h200-2026-12-20-ours-sharing4:
+    card: NVIDIA H200
+    date: '2026-12-20'
+    git: ed29f3d
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=2048 rl.max_minutes=4.93
+      rl.eval_every=20 run.tag=-num_envs_2048
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=4.93
+      rl.eval_every=20 run.tag=-num_envs_4096
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=4096 rl.max_minutes=4.93
+      rl.eval_every=20 method.curriculum.hard_stop=0.5 run.tag=-num_envs_4096_hard_stop_0.5
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=8192 rl.max_minutes=4.93
+      rl.eval_every=20 run.tag=-num_envs_8192
+    sharing: 4
+    note: Four variants side by side on one card; start the four commands together.
+  h200-2026-12-21-tuning:
+    card: NVIDIA H200
+    date: '2026-12-21'
+    git: 29d3773
+    recipe: weld
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=8192 rl.max_minutes=6.4
+      rl.eval_every=10 rl.horizon=32 run.tag=-horizon_32
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=8192 rl.max_minutes=6.4
+      rl.eval_every=20 rl.ppo.minibatches=2 run.tag=-minibatches_2
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=16384 rl.max_minutes=6.4
+      rl.eval_every=10 run.tag=-num_envs_16384
+    note: Three calls on one machine, each run alone on the card; the 16384-world and horizon-32 runs evaluate every
+      10 iterations, so every run evaluates after as many samples as the 8192-world baseline (`h200-2026-12-20-ours-alone`)
+      every 20.
+
+tables:
+  - id: throughput
+    title: Throughput
+    kind: bench
+    question: How many environment steps per second does one machine simulate, two Allegro hands and the long clip's box?
+    prose: >-
+      An environment step is a whole control step under random actions: actions, the virtual controller, physics
+      (2 substeps of 1/120 s), rewards, terminations, resets and observations; physics alone is timed with
+      constant controls, counting substeps. The H100 and H200 rows ran different code on different days and
+      machines, so they do not rank the two cards.
+    files:
+      - bench-h200-2026-12-20/bench-8192.txt
+      - bench-h200-2026-12-20/bench-16384.txt
+      - bench-h100-2026-12-14/bench-8192.txt
+      - bench-h100-2026-12-14/bench-16384.txt
+      - bench-cpu-2026-12-20/bench-16-run1.txt
+      - bench-cpu-2026-12-20/bench-16-run2.txt
+      - bench-cpu-2026-12-20/bench-64-run1.txt
+      - bench-cpu-2026-12-20/bench-64-run2.txt
+
+  - id: time-to-solve
+    title: Time to solve the short clip
+    kind: runs
+    question: How many minutes of wall time until `ours` reaches ADD-AUC 0.8 on lidbox-0-100 with Allegro, on one card?
+    prose: >-
+      Minutes count from the start of the training command, the scene build included, and for the H100 run the
+      kernel build a fresh machine does first; the H200 runs loaded kernels compiled beforehand
+      (`python -m src.sim.prebuild`). Alone on the card, more worlds per iteration reached the bar sooner. A run
+      that shares the card makes fewer iterations in the same minutes (see "Four `ours` runs sharing the card").
+    runs:
+      - path: h200-2026-12-21-tuning/ours-allegro-lidbox-0-100-seed0-num_envs_16384
+        label: ours, 16384 worlds (the GPU default)
+      - path: h200-2026-12-20-ours-alone/ours-allegro-lidbox-0-100-seed0
+        label: ours, 8192 worlds
+      - path: h100-2026-12-14-terms/ours-allegro-lidbox-0-100-seed0-early_task_0.5_max_object_error_0.05_max_keypoint_error_0.08_pace_true
+        label: ours, 4096 worlds, two runs sharing
+
+  - id: comparison
+    title: Method x hand comparison
+    kind: grid
+    question: >-
+      Which method makes the object follow the demonstration best, per hand and clip, within minutes of a GPU or
+      an hour of a 2-core CPU?
+    prose: >-
+      A cell is the mean over seeds of 20 deterministic episodes of each run's best checkpoint, the one with the
+      highest running task reward once the object is free (the reference's rule). Budgets differ between cells:
+      Allegro's cells and the long clip of Schunk and Inspire trained for minutes on a GPU with several runs
+      sharing the card; Schunk's and Inspire's short clip, and Schunk's long-clip `maniptrans`, trained for an
+      hour on a 2-core CPU, one run at a time, because no GPU machine was free. Within these budgets
+      `maniptrans` leads the short clip on Allegro and Schunk and `task_aux` on Inspire; `objdex` stays at the
+      floor everywhere, the box never leaving its support; on the long clip no method comes near 0.8 and the
+      seeds spread widely. These are minutes of training, not the paper's hours.
+    folders: [comparison]
+
+  - id: tuning
+    section: Ablations
+    title: Worlds, horizon and minibatches, `ours` alone on the card
+    kind: runs
+    question: Which PPO sizes let a lone `ours` run solve the short clip soonest?
+    prose: >-
+      One seed each, Allegro, lidbox-0-100, each run alone on an H200 for the same budget; each evaluates after
+      as many samples as the baseline. 16384 worlds became the GPU default (`rl.num_envs`); the horizon stayed
+      16 and the minibatches 4. With one seed each, the order of the runs that reached 0.8 is not separated from
+      their seeds.
+    runs:
+      - path: h200-2026-12-20-ours-alone/ours-allegro-lidbox-0-100-seed0
+        label: baseline, 8192 worlds x 16 steps, 4 minibatches
+      - path: h200-2026-12-21-tuning/ours-allegro-lidbox-0-100-seed0-horizon_32
+        label: rl.horizon=32
+      - path: h200-2026-12-21-tuning/ours-allegro-lidbox-0-100-seed0-minibatches_2
+        label: rl.ppo.minibatches=2
+      - path: h200-2026-12-21-tuning/ours-allegro-lidbox-0-100-seed0-num_envs_16384
+        label: rl.num_envs=16384
+
+  - id: error-limits
+    section: Ablations
+    title: Early endings on the object and keypoint errors
+    kind: runs
+    question: Does ending an episode once the object or the hand keypoints stray from the demonstration let `ours` learn the lift?
+    prose: >-
+      Two runs side by side on an H100, alike but for the two limits (object 5 cm, keypoints 8 cm); both end
+      episodes on a low running task reward and pace the curriculum. Without the limits the box stayed on its
+      support. The limits became defaults of this recipe.
+    runs:
+      - path: h100-2026-12-14-terms/ours-allegro-lidbox-0-100-seed0-early_task_0.5_max_object_error_0.05_max_keypoint_error_0.08_pace_true
+        label: with the limits
+      - path: h100-2026-12-14-terms/ours-allegro-lidbox-0-100-seed0-early_task_0.5_pace_true
+        label: without them
+
+  - id: sharing
+    section: Ablations
+    title: Four `ours` runs sharing the card
+    kind: runs
+    question: With four runs sharing one card, do more or fewer worlds, or an earlier end of the curriculum, rescue `ours`?
+    prose: >-
+      None of the four lifted the box in its budget, whatever its worlds or `method.curriculum.hard_stop`.
+      Together they collected close to what one run alone collects, but each made fewer iterations than a lone
+      run in the same minutes.
+    runs:
+      - path: h200-2026-12-20-ours-sharing4/ours-allegro-lidbox-0-100-seed0-num_envs_2048
+        label: 2048 worlds
+      - path: h200-2026-12-20-ours-sharing4/ours-allegro-lidbox-0-100-seed0-num_envs_4096
+        label: 4096 worlds
+      - path: h200-2026-12-20-ours-sharing4/ours-allegro-lidbox-0-100-seed0-num_envs_4096_hard_stop_0.5
+        label: 4096 worlds, method.curriculum.hard_stop=0.5
+      - path: h200-2026-12-20-ours-sharing4/ours-allegro-lidbox-0-100-seed0-num_envs_8192
+        label: 8192 worlds
+
+  - id: limits-cost
+    section: Ablations
+    title: What the early-ending checks cost a step, on the CPU
+    kind: bench
+    question: How much slower is an environment step with the error limits on?
+    prose: >-
+      The CPU benchmark at 64 worlds with the limits on (the defaults) and off. Under random actions the limits
+      end more episodes, so resets cost more as well as the checks.
+    files:
+      - bench-cpu-2026-12-20/bench-64-run1.txt
+      - bench-cpu-2026-12-20/bench-64-run2.txt
+      - bench-cpu-2026-12-20/bench-64-limits-off-run1.txt
+      - bench-cpu-2026-12-20/bench-64-limits-off-run2.txt
+
+changes:
+  - "git 973dba3 (2026-12-14): first GPU results, with an explicit PD virtual controller; superseded by the welds, kept in git history."
+  - "git bddef98: the virtual object controller became a MuJoCo weld (recipe `weld`); the benchmark was measured again."
+  - "git 564a3b3: early endings on the object and keypoint errors, and a paced `ours` curriculum, became defaults; the comparison's `ours`, `task_aux` and `objdex` cells were trained again with them."
+  - "git 29d3773: the GPU default became 16384 worlds (was 8192); the comparison's GPU runs name their 4096 worlds."
+  - "issue 46: results keep eval summaries instead of per-frame arrays, and logs of more than 500 rows thinned; the 60-minute CPU runs on the long clip, the gate and PD variants and the earlier-default runs left for git history (5260e2b has them all)."

@@ -1,0 +1,294 @@
+"""The report's tables, read from the committed files: benchmark logs (`src.sim.bench` output), training logs
+(`log.csv.gz`), eval summaries (`*-eval.json`) and run configs. `src.eval.report` lays them out.
+
+Each builder returns a `Grid` of text cells and the facts its caption states (cards, budgets, seeds, floors),
+so that every number on the page is computed here from a file.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+import statistics
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from src.entry import StageError
+from src.eval import curves, heatmap, summary
+from src.eval.collect import read_log
+from src.eval.results_index import Folder, Index, Table
+
+RESULT = re.compile(r"physics_steps_per_s=(\S+) env_steps_per_s=(\S+) num_envs=(\d+)")
+PART = re.compile(r"^\s+(\S.*?)\s+([\d.]+) ms/step\s+([\d.]+) %$")
+STARTUP = re.compile(r":\s*([\d.]+) s\s*$")
+LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # the C loader where PyYAML has it: configs are long
+PREFERENCE = heatmap.PREFERENCE  # which eval of a run counts, as in the heatmap
+
+
+@dataclass
+class Grid:
+    """A table's header, rows and footnotes, and what its caption says."""
+
+    header: list[str]
+    rows: list[list[str]]
+    notes: list[str] = field(default_factory=list)
+    cards: set[str] = field(default_factory=set)
+    budgets: set[str] = field(default_factory=set)
+    seeds: set[int] = field(default_factory=set)
+    n: str = ""
+    floors: dict[str, set[float]] = field(default_factory=lambda: defaultdict(set))
+    folders: set[str] = field(default_factory=set)
+
+
+def short_card(card: str) -> str:
+    """'NVIDIA H100 80GB HBM3' -> 'H100'; names without a model number stay whole."""
+    m = re.search(r"\b([A-Z]\d{2,4})\b", card)
+    return m.group(1) if m and card.startswith("NVIDIA") else card
+
+
+def rate(x: float) -> str:
+    """Steps per second, short: 1.88 M, 422 k, 27.3 k."""
+    if x >= 1e6:
+        return f"{x / 1e6:.2f} M"
+    if x >= 1e5:
+        return f"{x / 1e3:.0f} k"
+    return f"{x / 1e3:.1f} k" if x >= 1e3 else f"{x:.0f}"
+
+
+def rate_range(xs: list[float]) -> str:
+    """The range of several rates in one unit where they share it: 27.3-38.1 k."""
+    lo, hi = rate(min(xs)), rate(max(xs))
+    if lo == hi:
+        return lo
+    (a, _, unit), (b, _, unit_hi) = lo.partition(" "), hi.partition(" ")
+    return f"{a}-{b} {unit}".strip() if unit == unit_hi else f"{lo} - {hi}"
+
+
+def read_bench(path: Path) -> dict:
+    """The result line and the profile of a `python -m src.sim.bench` log."""
+    text = path.read_text()
+    m = RESULT.search(text)
+    if not m:
+        raise StageError(f"{path}: no 'physics_steps_per_s=... env_steps_per_s=... num_envs=...' line")
+    parts = [(p.group(1), float(p.group(3))) for line in text.splitlines() if (p := PART.match(line))]
+    return {"physics": float(m.group(1)), "env": float(m.group(2)), "worlds": int(m.group(3)), "parts": parts}
+
+
+def bench_grid(index: Index, files: list[str]) -> Grid:
+    """One row per (folder, worlds, variant) of benchmark logs; several logs of a row give a range."""
+    groups: dict[tuple, list[dict]] = defaultdict(list)
+    for rel in sorted(files):
+        b = read_bench(index.root / rel)
+        stem = Path(rel).stem.removeprefix("bench-")
+        variant = re.sub(r"-?run\d+$", "", stem.replace(str(b["worlds"]), "", 1)).strip("-")
+        groups[(index.folder_of(rel).path, b["worlds"], variant)].append(b)
+    head = ["card", "worlds", "variant", "physics world-steps/s", "environment steps/s", "where a step goes", "n"]
+    g = Grid(head, [])
+    for (folder, worlds, variant), runs in sorted(groups.items()):
+        f = index.folders[folder]
+        share: dict[str, list[float]] = defaultdict(list)
+        for b in runs:
+            for name, pct in b["parts"]:
+                share[name].append(pct)
+        top = sorted(share.items(), key=lambda kv: (-statistics.mean(kv[1]), kv[0]))[:3]
+        where = ", ".join(f"{name} {statistics.mean(v):.0f} %" for name, v in top) or "not profiled"
+        env = rate_range([b["env"] for b in runs])
+        g.rows.append(
+            [f.card, str(worlds), variant or "-", rate_range([b["physics"] for b in runs]), env, where, str(len(runs))]
+        )
+        g.cards.add(f.card)
+        g.budgets.add(f.budget or "see the command")
+        g.folders.add(folder)
+    counts = sorted({int(r[-1]) for r in g.rows})
+    g.n = " or ".join(map(str, counts)) + " benchmark runs per row"
+    return g
+
+
+@functools.cache
+def run_files(run: Path) -> tuple[dict, list[dict], dict | None]:
+    """A run folder's config (as a plain dict), log rows and preferred eval summary (None if it has none).
+    Read once per folder: several tables and READMEs show the same run."""
+    if not (run / "config.yaml").is_file():
+        raise StageError(f"{run}: no config.yaml (not a run folder)")
+    cfg = yaml.load((run / "config.yaml").read_text(), Loader=LOADER)  # resolved configs are plain YAML
+    if not isinstance(cfg, dict):
+        raise StageError(f"{run / 'config.yaml'}: not a run's config")
+    log = next((p for p in (run / "log.csv.gz", run / "log.csv") if p.is_file()), None)
+    table = read_log(log) if log is not None else [[]]
+    rows = [dict(zip(table[0], r, strict=False)) for r in table[1:]]
+    evals = {p.name.removesuffix("-eval.json"): p for p in (run / "eval").glob("*-eval.json")}
+    ranked = sorted(evals, key=lambda n: (PREFERENCE.index(n) if n in PREFERENCE else len(PREFERENCE), n))
+    return cfg, rows, summary.load(evals[ranked[0]]) if ranked else None
+
+
+def startup_s(index: Index, f: Folder) -> float:
+    """Seconds of one-off startup a folder's runs shared (its startup file's 'name: <s> s' line), else 0."""
+    if not f.startup:
+        return 0.0
+    path = index.root / f.path / f.startup
+    for line in path.read_text().splitlines():
+        m = STARTUP.search(line)
+        if m:
+            return float(m.group(1))
+    raise StageError(f"{path}: no '<what>: <seconds> s' line for the startup named in {index.path}")
+
+
+def budget_text(cfg: dict, sharing: int) -> str:
+    """'4.93 min x 4096 worlds, 6 sharing', or 'replay' for a method that does not learn."""
+    if not cfg["method"].get("learn", True):
+        return "replay, no training"
+    rl = cfg["rl"]
+    alone = "alone" if sharing == 1 else f"{sharing} sharing"
+    return f"{rl['max_minutes']:g} min x {rl['num_envs']} worlds, {alone}"
+
+
+def cell(x: float | None) -> str:
+    return "-" if x is None else f"{x:.3f}"
+
+
+def floors_of(s: dict | None) -> float | None:
+    return None if s is None else s.get("floor")
+
+
+def kinematic_scores(index: Index) -> dict[tuple[str, str], float]:
+    """(hand, clip) -> ADD-AUC of the kinematic replay, from every grid table's folders."""
+    out = {}
+    for t in index.tables:
+        if t.kind == "grid":
+            for rec in records(index, t.folders):
+                if rec["method"] == "kinematic":
+                    out[(rec["hand"], rec["clip"])] = rec["add_auc"]
+    return out
+
+
+def runs_grid(index: Index, table: Table) -> Grid:
+    """One row per listed run: budget, iterations, ADD-AUC at the marks, evaluated checkpoint, floor, time to
+    the bar."""
+    marks = [f"ADD-AUC at {m:g} min" for m in index.solve_marks]
+    g = Grid(
+        [
+            "run",
+            "card",
+            "budget",
+            "iterations",
+            "collection steps/s (median)",
+            *marks,
+            "last evaluation",
+            "evaluated checkpoint",
+            "floor",
+            "kinematic",
+            f"minutes to {index.solve_bar:g}",
+        ],
+        [],
+    )
+    kin = kinematic_scores(index)
+    for run in table.runs:
+        f = index.folder_of(run.path)
+        cfg, rows, s = run_files(index.root / run.path)
+        key = (cfg["hand"]["name"], cfg["clip"]["name"])
+        evaluated = "not evaluated"
+        if s is not None:
+            evaluated = f"{s['add_auc']:.3f} ({s['checkpoint']}, {s['episodes']} episodes)"
+        if rows:
+            cells, solved = curves.time_to_solve(rows, tuple(index.solve_marks), index.solve_bar, startup_s(index, f))
+            evals = [float(r["add_auc"]) for r in rows if r.get("add_auc")]
+            speed = rate(statistics.median(float(r["env_steps_per_s"]) for r in rows))
+            reached = "not reached" if solved is None else f"{solved:.1f}"
+            tail = [rows[-1]["iteration"], speed, *cells, cell(evals[-1] if evals else None)]
+        else:
+            reached, tail = "-", ["-", "-", *["-"] * len(marks), "-"]
+        floor = floors_of(s)
+        g.rows.append([run.label, short_card(f.card), budget_text(cfg, f.sharing), *tail, evaluated, cell(floor)])
+        g.rows[-1] += [cell(kin.get(key)) if key in kin else "not run", reached]
+        g.cards.add(f.card)
+        g.budgets.add(budget_text(cfg, f.sharing))
+        g.seeds.add(int(cfg["seed"]))
+        g.folders.add(f.path)
+        if floor is not None:
+            g.floors[key[1]].add(round(floor, 3))
+    g.n = f"1 run per row (seed {', '.join(map(str, sorted(g.seeds)))})"
+    starts = sorted({f"{startup_s(index, index.folders[p]):g} s ({p})" for p in g.folders if index.folders[p].startup})
+    if starts:
+        g.notes.append("Minutes include a one-off kernel build the runs shared: " + ", ".join(starts) + ".")
+    return g
+
+
+def records(index: Index, folders: list[str]) -> list[dict]:
+    """The heatmap's records (one preferred eval per run) of every run below `folders`, once per seed."""
+    found = [r for rel in sorted(folders) for r in heatmap.collect(index.root / rel)]
+    return heatmap.once_per_seed(found)
+
+
+def seed_list(seeds: list[int]) -> str:
+    return ("seed " if len(seeds) == 1 else "seeds ") + ", ".join(map(str, seeds))
+
+
+def grouped(by_seed: dict[int, str]) -> str:
+    """{seed: text} -> 'text' when all agree, else 'text (seed 0), other (seeds 1, 2)'."""
+    texts: dict[str, list[int]] = defaultdict(list)
+    for seed, text in sorted(by_seed.items()):
+        texts[text].append(seed)
+    if len(texts) == 1:
+        return next(iter(texts))
+    return "; ".join(f"{t} ({seed_list(s)})" for t, s in sorted(texts.items(), key=lambda kv: kv[1]))
+
+
+def grid_grid(index: Index, table: Table) -> Grid:
+    """The method x hand x clip cells of every run below the table's folders (kinematic as a column)."""
+    recs = records(index, table.folders)
+    if not recs:
+        raise StageError(f"{index.path}: table {table.id}: no eval summaries below {', '.join(table.folders)}")
+    methods, hands, clips, cells = heatmap.summarise(recs)
+    by_cell: dict[tuple, list[dict]] = defaultdict(list)
+    for r in recs:
+        by_cell[(r["method"], r["hand"], r["clip"])].append(r)
+    head = ["method", "hand", "clip", "ADD-AUC (mean +- std)", "n", "floor", "kinematic", "budget per run", "card"]
+    g = Grid(head, [])
+    marked = False
+    for m in (m for m in methods if m != "kinematic"):
+        for h in hands:
+            for c in clips:
+                runs = sorted(by_cell.get((m, h, c), []), key=lambda r: r["seed"])
+                kin = cells.get(("kinematic", h, c))
+                if not runs:
+                    g.rows.append([m, h, c, "not run", "0", "-", cell(kin[0] if kin else None), "-", "-"])
+                    continue
+                budgets, cards, floors, other = {}, {}, set(), False
+                for r in runs:
+                    run_dir = Path(r["path"]).parent.parent
+                    cfg, _, s = run_files(run_dir)
+                    f = index.folder_of(str(run_dir.relative_to(index.root)))
+                    budgets[r["seed"]] = budget_text(cfg, f.sharing)
+                    cards[r["seed"]] = short_card(f.card)
+                    g.cards.add(f.card)
+                    g.budgets.add(budgets[r["seed"]])
+                    g.seeds.add(r["seed"])
+                    if floors_of(s) is not None:
+                        floors.add(round(s["floor"], 3))
+                        g.floors[c].add(round(s["floor"], 3))
+                    other |= Path(r["path"]).name != "best-eval.json"
+                mean, std, n, _ = cells[(m, h, c)]
+                mark = " (a)" if other else ""
+                marked |= other
+                floor = "/".join(f"{x:.3f}" for x in sorted(floors)) or "-"
+                g.rows.append(
+                    [m, h, c, f"{mean:.3f} +- {std:.3f}{mark}", str(n), floor, cell(kin[0] if kin else None)]
+                    + [grouped(budgets), grouped(cards)]
+                )
+    if marked:
+        g.notes.append("(a) counts a run's last checkpoint, where its folder kept no eval of the best one.")
+    ns = sorted({int(r[4]) for r in g.rows if r[4] != "0"})
+    g.n = "seeds per cell: " + " or ".join(map(str, ns)) + f" (seeds {', '.join(map(str, sorted(g.seeds)))})"
+    g.folders = {index.folder_of(str(Path(r["path"]).parent.parent.relative_to(index.root))).path for r in recs}
+    return g
+
+
+def build(index: Index, table: Table) -> Grid:
+    if table.kind == "bench":
+        return bench_grid(index, table.files)
+    if table.kind == "runs":
+        return runs_grid(index, table)
+    return grid_grid(index, table)
