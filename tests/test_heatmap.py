@@ -125,3 +125,26 @@ def test_heatmap_keeps_variants_apart_and_one_run_once(tmp_path):
 def test_curves_refuses_a_list_of_folders(tmp_path):
     r = run_module("src.eval.curves", f"eval.sweep_dir=[{tmp_path},{tmp_path}]")
     assert r.returncode != 0 and "eval.sweep_dir" in r.stderr and "one folder" in r.stderr
+
+
+def test_heatmap_reads_the_eval_summaries_results_folders_keep(tmp_path):
+    from src.eval import summary
+
+    def write_summary(run, seed, auc, tag=""):
+        s = {"schema": summary.SCHEMA, "method": "ours", "tag": tag, "hand": "schunk", "clip": "lidbox-0-300"}
+        s |= {"seed": seed, "checkpoint": "best", "iteration": 3, "env_steps": 30, "train_wall_s": 60.0 * (seed + 1)}
+        s |= {"episodes": 2, "tau_max": 0.1, "add_auc": auc, "add_auc_std": 0.0, "floor": 0.13}
+        s |= {"episode_add_auc": [auc, auc], "episode_frames_alive": [5, 5]}
+        summary.write(tmp_path / run / "eval" / "best-eval.json", s)
+
+    write_summary("a", 0, 0.3)
+    write_summary("b", 1, 0.5)
+    # a run with both its summary and its artifact counts once
+    write_eval(tmp_path / "b" / "eval" / "best-eval.npz", "ours", "schunk", "lidbox-0-300", 1, 0.5)
+    (tmp_path / "c" / "eval").mkdir(parents=True)
+    (tmp_path / "c" / "eval" / "best-eval.json").write_text('{"schema": "eval-summary/1"}')  # broken: skipped
+    r = run_module("src.eval.heatmap", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert "skipping" in r.stderr and "missing field" in r.stderr
+    md = (tmp_path / "figures" / "results.md").read_text()
+    assert "| ours | schunk | 0.400 +- 0.100 (n=2, 1.5 min) |" in md

@@ -14,6 +14,8 @@ import pytest
 import torch
 from conftest import ROOT, last_line, run_module
 
+from src.eval import summary
+
 METHODS = ["ours", "task_aux", "objdex", "maniptrans", "kinematic"]
 
 
@@ -33,6 +35,8 @@ def test_smoke_training_leaves_artifacts(outputs, method):
     assert run.is_dir() and (run / "config.yaml").is_file()
     evals = list((run / "eval").glob("*-eval.npz"))
     assert evals and list((run / "eval").glob("*-eval.csv"))
+    kept = summary.load(evals[0].with_suffix(".json"))  # the summary results folders keep
+    assert kept["method"] == method and kept["episodes"] == 2 and 0.396 < kept["floor"] < 0.399  # lidbox-0-100
     assert any(line.startswith("add_auc=") for line in r.stdout.splitlines())
     if method == "kinematic":
         assert not list(run.glob("*.pt"))
