@@ -57,58 +57,63 @@ def test_smoke_training_leaves_artifacts(outputs, method):
     assert state["iteration"] == 3 and state["config"]["method"]["name"] == method
 
 
+TIMING = ("wall_s", "total_s", "env_steps_per_s")  # wall-clock columns: the only ones that may differ
+
+
+def log_rows(run: Path) -> list[dict]:
+    with (run / "log.csv").open() as f:
+        return [{k: v for k, v in r.items() if k not in TIMING and not k.startswith("time_")} for r in csv.DictReader(f)]
+
+
 @pytest.mark.slow
-def test_killed_run_resumes_where_it_stopped(outputs):
-    # The first run is given far more iterations than it gets before the kill, so the kill always lands
-    # mid-run however fast the machine is; the resumed run is then asked to stop 3 iterations later.
+def test_a_killed_run_resumes_bit_for_bit(outputs):
+    # Two copies of one smoke run: one uninterrupted, one killed (SIGKILL) after its third checkpoint and
+    # resumed by the same command. Every logged value and the final ADD-AUC must be equal: the checkpoint
+    # carries the learner, the curriculum, the RNG states, and the environment's episodes in flight, the
+    # gains each world drew and the simulator's state.
     common = [
         "rl=smoke",
         "method=ours",
         f"paths.outputs={outputs}",
         "eval.episodes=2",
-        "run.tag=-resume",
         "rl.checkpoint_every=1",
-        "method.curriculum.wait=1",
-        "method.curriculum.gap=1",
-        "method.curriculum.window=2",
-        "method.curriculum.thresholds.task=0.0",
+        "rl.max_epochs=12",
+        "method.curriculum.window=2",  # decays as soon as two episodes ended: the gains change on the way
+        "method.curriculum.thresholds={task:0,imitation:0,bc:0,contact:0}",
         "method.curriculum.length_slack=1000",
-        "method.curriculum.timing_epochs=0",
-        "method.curriculum.zero_epochs=0",
     ]
-    cmd = [sys.executable, "-m", "src.rl.train", *common, "rl.max_epochs=100000"]
-    run = outputs / "runs/smoke/allegro/lidbox-0-100/ours/seed0-resume"
+    ref = run_module("src.rl.train", *common, "run.tag=-straight")
+    assert ref.returncode == 0, ref.stderr[-3000:]
+    straight = Path(last_line(ref.stdout))
+    cmd = [sys.executable, "-m", "src.rl.train", *common, "run.tag=-killed"]
+    run = outputs / "runs/smoke/allegro/lidbox-0-100/ours/seed0-killed"
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     deadline = time.time() + 300
-    while time.time() < deadline:
-        last = run / "last.pt"
-        if last.exists():
-            try:
-                if torch.load(last, weights_only=False)["iteration"] >= 3:
-                    break
-            except Exception:  # noqa: BLE001 - being written
-                pass
-        time.sleep(0.5)
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            if torch.load(run / "last.pt", weights_only=False)["iteration"] >= 3:
+                break
+        except Exception:  # noqa: BLE001 - not there yet, or being written
+            pass
+        time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     killed = torch.load(run / "last.pt", weights_only=False)
     k = killed["iteration"]
-    assert k >= 3 and not killed["finished"]
-    args = [*common, f"rl.max_epochs={k + 3}"]
-    r = run_module("src.rl.train", *args)
+    assert 3 <= k < 12 and not killed["finished"], k
+    r = run_module("src.rl.train", *common, "run.tag=-killed")
     assert r.returncode == 0, r.stderr[-3000:]
     assert f"resuming {run} at iteration {k}" in r.stderr
-    final = torch.load(run / "last.pt", weights_only=False)
-    assert final["iteration"] == k + 3 and final["finished"]
-    assert final["curriculum"]["decays"] >= killed["curriculum"]["decays"]
-    with (run / "log.csv").open() as f:
-        rows = list(csv.DictReader(f))
-    assert [int(r["iteration"]) for r in rows] == list(range(1, k + 4))
-    resumed = rows[k]  # first iteration after the checkpoint
-    assert float(resumed["kp"]) <= killed["curriculum"]["upper"][0] + 1e-6
-    r = run_module("src.rl.train", *args)  # a finished run is not trained again
+    a, b = log_rows(straight), log_rows(run)
+    assert [int(x["iteration"]) for x in b] == list(range(1, 13))
+    assert float(a[-1]["decays"]) >= 2  # the curriculum moved during the run
+    for x, y in zip(a, b, strict=True):
+        assert {c: x[c] for c in x if c != "run"} == {c: y[c] for c in y if c != "run"}, x["iteration"]
+    auc = [float(last_line(p.stdout.split("checkpoints:")[0]).split()[0].split("=")[1]) for p in (ref, r)]
+    assert auc[0] == auc[1]
+    r = run_module("src.rl.train", *common, "run.tag=-killed")  # a finished run is not trained again
     assert r.returncode == 0 and "resuming" in r.stderr
-    assert torch.load(run / "last.pt", weights_only=False)["iteration"] == k + 3
+    assert torch.load(run / "last.pt", weights_only=False)["iteration"] == 12
 
 
 @pytest.mark.slow

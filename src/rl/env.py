@@ -102,7 +102,7 @@ class BimanualEnv:
         self.counted = torch.ones(B, dtype=torch.bool, device=dev)  # episode started at frame 0
         self.gravity = torch.tensor(b.model.opt.gravity, dtype=torch.float32, device=dev)
         self.limits: tuple[float, float, float] | None = None  # a curriculum's error limits (finger, pos, rot)
-        self.friction_scale = 1.0
+        self.physics: dict = {}  # what set_gravity / set_friction_scale changed (as given: snapshots re-apply it)
         self.object_controller = None
         if self.layout.obj is not None:
             if self.controller == "weld":
@@ -163,10 +163,11 @@ class BimanualEnv:
     def set_gravity(self, gravity: torch.Tensor) -> None:
         self.gravity = torch.as_tensor(gravity, dtype=torch.float32, device=self.device)
         self.backend.set_gravity(self.gravity)
+        self.physics["gravity"] = self.gravity.cpu().clone()
 
     def set_friction_scale(self, scale: float) -> None:
-        self.friction_scale = float(scale)
-        self.backend.set_friction_scale(self.friction_scale)
+        self.backend.set_friction_scale(float(scale))
+        self.physics["friction_scale"] = float(scale)
 
     # ------------------------------------------------------------------------ snapshots (exact resume)
     EPISODE_STATE = ("t", "steps", "targets", "ep_sums", "counted")
@@ -178,16 +179,17 @@ class BimanualEnv:
             "backend": self.backend.state_dict(),
             "episodes": {k: getattr(self, k).cpu().clone() for k in self.EPISODE_STATE},
             "gains": None if g is None else {k: getattr(g, k).cpu().clone() for k in ("kp", "kv", "force", "strength")},
-            "gravity": self.gravity.cpu().clone(),
-            "friction_scale": self.friction_scale,
+            "physics": dict(self.physics),
             "limits": self.limits,
         }
 
     def load_state_dict(self, state: dict) -> None:
         if state["gains"] is not None:
             self.set_gains(Gains(**{k: v.to(self.device) for k, v in state["gains"].items()}))
-        self.set_gravity(state["gravity"])
-        self.set_friction_scale(state["friction_scale"])
+        if "gravity" in state["physics"]:
+            self.set_gravity(state["physics"]["gravity"])
+        if "friction_scale" in state["physics"]:
+            self.set_friction_scale(state["physics"]["friction_scale"])
         self.limits = state["limits"]
         self.backend.load_state_dict(state["backend"])
         for k, v in state["episodes"].items():

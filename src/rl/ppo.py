@@ -100,7 +100,7 @@ class ReturnNorm(nn.Module):
         super().__init__()
         self.gamma, self.scale, self.normalize = gamma, scale, normalize
         self.stats = RunningNorm(1)
-        self.register_buffer("ret", torch.zeros(num_envs))  # per env
+        self.register_buffer("ret", torch.zeros(num_envs), persistent=False)  # per env: PPO.state_dict saves it
 
     @torch.no_grad()
     def forward(self, reward: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
@@ -281,6 +281,7 @@ class PPO:
             "actor": self.nets.actor.state_dict(),
             "value": self.nets.value.state_dict(),
             "reward_fn": self.reward_fn.state_dict(),
+            "returns": self.reward_fn.ret.clone(),  # per env: restored only into as many envs (resume)
             "optim": self.optim.state_dict(),
             "lr": self.lr,
         }
@@ -289,5 +290,7 @@ class PPO:
         self.nets.actor.load_state_dict(state["actor"])
         self.nets.value.load_state_dict(state["value"])
         self.reward_fn.load_state_dict(state["reward_fn"])
+        if state["returns"].shape == self.reward_fn.ret.shape:
+            self.reward_fn.ret.copy_(state["returns"])
         self.optim.load_state_dict(state["optim"])
         self._set_lr(state["lr"])
