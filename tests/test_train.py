@@ -62,7 +62,8 @@ TIMING = ("wall_s", "total_s", "env_steps_per_s")  # wall-clock columns: the onl
 
 def log_rows(run: Path) -> list[dict]:
     with (run / "log.csv").open() as f:
-        return [{k: v for k, v in r.items() if k not in TIMING and not k.startswith("time_")} for r in csv.DictReader(f)]
+        rows = list(csv.DictReader(f))
+    return [{k: v for k, v in r.items() if k not in TIMING and not k.startswith("time_")} for r in rows]
 
 
 @pytest.mark.slow

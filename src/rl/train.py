@@ -234,8 +234,8 @@ class Trainer:
         if epochs and self.unstable_run >= epochs:
             raise StageError(
                 f"epoch {self.iteration}: {bad} of {world_steps} world-steps unstable or non-finite, over "
-                f"rl.unstable_fraction={fraction} for {epochs} epochs in a row; the physics diverges (check sim.timestep, "
-                f"the controller gains, the hand's gains); stopping (see {self.run_dir / 'log.csv'})"
+                f"rl.unstable_fraction={fraction} for {epochs} epochs in a row; the physics diverges (check "
+                f"sim.timestep, the controller and hand gains); stopping (see {self.run_dir / 'log.csv'})"
             )
 
     def _bookkeeping(self, infos: list[dict], update: dict, settings: dict) -> dict:
