@@ -1,6 +1,6 @@
 # The project's former `ours` (until 2026-12-21), kept as a named preset, not the method: mass-normalised
 # welds that carry the object (src/sim/weld_controller.py), a paced curriculum and episodes ended on the
-# object and keypoint errors. See README "Methods" for what it measured against the reference's recipe.
+# object and keypoint errors. docs/results.md has what it measured (its result sets are recipe `weld`).
 defaults:
   - ours
   - _self_

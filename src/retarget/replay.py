@@ -27,6 +27,7 @@ import mujoco
 import numpy as np
 import torch
 
+from src.entry import StageError
 from src.sim.backends import make_backend
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, initial_qpos
@@ -77,12 +78,22 @@ def replay(
     act = np.stack([q_kin[:, i, sm.actuated_idx] for i, sm in enumerate(hand.sides)], axis=1)  # (T, 2, A)
     targets = torch.as_tensor(act.reshape(T, -1), dtype=b.ctrl.dtype, device=b.device)
     pin = torch.as_tensor(obj, dtype=b.qpos.dtype, device=b.device)
+    bad = torch.zeros(T, dtype=torch.bool, device=b.device)
     for _ in range(settings.steps):
         b.ctrl[:, L.ctrl.flatten()] = targets  # a reset clears the inputs; write them every step
         b.qpos[:, L.obj_qpos] = pin
         b.qvel[:, L.obj_qvel] = 0.0
         b.step()
+        bad |= b.unstable().to(bad.device)
     q = b.qpos[:, L.qpos.flatten()].double().cpu().numpy().reshape(T, 2, -1)
+    bad = bad.cpu().numpy() | ~np.isfinite(q).all(axis=(1, 2))
+    if bad.any():  # never cache a retarget built from exploded physics
+        frames = np.flatnonzero(bad)
+        shown = ", ".join(map(str, frames[:10])) + (", ..." if len(frames) > 10 else "")
+        raise StageError(
+            f"retarget replay diverged in {len(frames)} of {T} frames ({shown}): the physics is unstable "
+            "(check sim.timestep and the hand's gains); nothing was written"
+        )
     if hasattr(b, "close"):
         b.close()
     return q, time.perf_counter() - t0
