@@ -133,8 +133,10 @@ contact:              # src/contact: demonstrated contacts assigned to robot col
   max_points: 50      # N_c: farthest-point subsample of the contact points per frame and hand
 
 run:
-  tag: ""             # optional suffix that keeps runs with other settings apart
-  dir: ${paths.outputs}/runs/${rl.name}/${hand.name}/${clip.name}/${method.name}/seed${seed}${run.tag}
+  tag: ""             # optional suffix of your own
+  variant: ""         # set from the command's overrides, e.g. -rl.ppo.lr_0.001 (src/rundir.py); a sweep needs no tag
+  overrides: []       # the overrides that made run.variant (also in <run dir>/overrides.yaml)
+  dir: ${paths.outputs}/runs/${rl.name}/${hand.name}/${clip.name}/${method.name}/seed${seed}${run.tag}${run.variant}
 
 hydra:
   run:

@@ -29,14 +29,10 @@ def last_line(text: str) -> str:
 
 @pytest.fixture
 def compose():
-    """compose(*overrides) -> DictConfig of conf/config.yaml."""
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_dir
-
-    from src.entry import CONF_DIR
+    """compose(*overrides) -> DictConfig of conf/config.yaml, the run named as on the command line."""
+    from src.entry import compose as entry_compose
 
     def _compose(*overrides: str):
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            return hydra_compose(config_name="config", overrides=list(overrides))
+        return entry_compose(list(overrides))
 
     return _compose

@@ -29,7 +29,7 @@ def test_defaults_and_overrides(compose):
         "s02",
         "u01",
     )
-    assert cfg.run.dir == "outputs/runs/default/schunk/ketchup-30-230/ours/seed3"
+    assert cfg.run.dir == "outputs/runs/default/schunk/ketchup-30-230/ours/seed3-rl.num_envs_8192"
 
 
 def test_method_settings_take_precedence_over_env(compose):

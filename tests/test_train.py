@@ -63,6 +63,7 @@ def test_killed_run_resumes_where_it_stopped(outputs):
         f"paths.outputs={outputs}",
         "eval.episodes=2",
         "run.tag=-resume",
+        "run.variant=",  # the two commands differ in their budget: name the run directory (src/rundir.py)
         "rl.checkpoint_every=1",
         "method.curriculum.wait=1",
         "method.curriculum.gap=1",

@@ -3,7 +3,8 @@
 # <overrides>: Hydra overrides for that run only, space-separated in one quoted spec, e.g.
 # "ours:lidbox-0-100:allegro:env.terminations.early_task=0.5"; the run gets a run.tag made from them
 # (here -early_task_0.5), so variants of one method run side by side; "ours:lidbox-0-100:allegro:seed=1" is
-# seed 1 of ours, untagged.
+# seed 1 of ours, untagged. `run.variant=` keeps these names: without it the overrides would also name the
+# directory (src/rundir.py), the budget and sim=warp included.
 # Each run logs to its run directory; the CSV logs, one combined stdout log and eval summaries go to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -26,7 +27,7 @@ for spec in "$@"; do
   runtag=$(run_tag "${extra:-}"); tag=$(log_tag "$method" "$clip" "$hand" "${extra:-}")
   # one combined log with a [tag] on each line: the device brings back at most 8 files
   ( PYTHONUNBUFFERED=1 python -m src.rl.train hand=$hand clip=$clip method=$method sim=warp \
-      paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} ${extra:-} "run.tag=$runtag" 2>&1 | sed -u "s/^/[$tag] /" >> "$out/train.log" ) &
+      paths.cache=outputs/devcache rl.max_minutes=$minutes ${EXTRA:-} ${extra:-} "run.tag=$runtag" run.variant= 2>&1 | sed -u "s/^/[$tag] /" >> "$out/train.log" ) &
   pids+=($!)
 done
 # pack the CSV logs into $OUT every 20 s (one file, however many runs), so a call cut short still

@@ -29,7 +29,10 @@ def load_runs(root: Path) -> dict[str, list[dict]]:
         label = str(log.parent.relative_to(root))
         if cfg_path.is_file():
             c = OmegaConf.load(cfg_path)
-            label = f"{c.method.name} {c.hand.name} {c.clip.name} seed{c.seed}{c.get('run', {}).get('tag', '')}"
+            run = c.get("run", {})
+            label = (
+                f"{c.method.name} {c.hand.name} {c.clip.name} seed{c.seed}{run.get('tag', '')}{run.get('variant', '')}"
+            )
         with gzip.open(log, "rt", newline="") if log.suffix == ".gz" else log.open(newline="") as f:
             rows = list(csv.DictReader(f))
         if rows:

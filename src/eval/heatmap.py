@@ -2,8 +2,9 @@
 each folder of `eval.sweep_dir=[a,b]`, summarised as the hand x clip ADD-AUC heatmap (one panel per
 method), a grouped bar chart of methods per clip, and the same numbers as Markdown and CSV tables (mean
 and std over seeds, and the minutes of training behind them). Cells without a run say so. A run trained
-with a `run.tag` counts as its own method, `<method><tag>` (e.g. `ours-pace_true`), so variants stay
-apart instead of passing for extra seeds; one run found twice counts once. The last line printed is the
+with a `run.tag` or with overrides that name its directory (`run.variant`) counts as its own method,
+`<method><tag><variant>` (e.g. `ours-pace_true`, `ours-rl.ppo.lr_0.001`), so variants stay apart instead of
+passing for extra seeds; one run found twice counts once. The last line printed is the
 heatmap PNG.
 """
 
@@ -42,7 +43,8 @@ def collect(root: Path) -> list[dict]:
         m = art.meta
         rank = PREFERENCE.index(path.stem[:-5]) if path.stem[:-5] in PREFERENCE else len(PREFERENCE)
         key = str(path.parent.parent.resolve())  # evaluate writes into <run dir>/eval/
-        tag = art.provenance.config.get("run", {}).get("run", {}).get("tag") or ""
+        named = art.provenance.config.get("run", {}).get("run", {})
+        tag = (named.get("tag") or "") + (named.get("variant") or "")  # run.tag, then the overrides' name
         if key not in per_run or rank < per_run[key]["rank"]:
             per_run[key] = {
                 "method": f"{m['method']}{tag}",

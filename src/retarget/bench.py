@@ -17,28 +17,61 @@ import time
 import numpy as np
 import torch
 
+from src import entry
 from src.artifacts import SIDES, load
+from src.entry import StageError
 from src.retarget import replay as R
 from src.retarget.kinematic import TIP_NAMES, RetargetSettings, SideProblem, retarget_side
 from src.retarget.pipeline import _plain, demo_path, object_xml, resolve_device, torch_threads
 from src.sim.backends import resolve_backend
-from src.sim.handmodel import REPO, HandModel, load_hand
+from src.sim.handmodel import HandModel, load_hand
 from src.sim.layout import object_states
 
 BENCH_KEYS = ("repeats", "replay", "dex")
+DESCRIPTION = "time our kinematic retargeting against dex-retargeting, and the object-aware replay"
 
 
-def compose(overrides: list[str]):
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_dir
-
-    from src.entry import CONF_DIR
-
-    defaults = {"hand": "hand=allegro", "clip": "clip=lidbox-0-300"}
+def compose(overrides: list[str], defaults: dict[str, str] | None = None):
+    """The config of these overrides, `defaults` (hand=allegro clip=lidbox-0-300) where they say nothing."""
+    defaults = dict(defaults or {"hand": "hand=allegro", "clip": "clip=lidbox-0-300"})
     for o in overrides:
         defaults.pop(o.split("=", 1)[0], None)
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return hydra_compose(config_name="config", overrides=[*defaults.values(), *overrides])
+    return entry.compose([*defaults.values(), *overrides])
+
+
+def command_line(name: str, description: str, own_keys: tuple[str, ...], argv: list[str] | None) -> tuple:
+    """(own options, Hydra overrides) of a command that is not a Hydra main; `--help` prints and exits 0,
+    a bad override or value is one line and exit 2, as for the stages."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--help" in argv or "-h" in argv:
+        print(entry.help_text(name, description, [a for a in argv if a.split("=", 1)[0] not in own_keys]))
+        sys.exit(0)
+    opts = {a.split("=", 1)[0]: a.split("=", 1)[1] for a in argv if a.split("=", 1)[0] in own_keys}
+    rest = [a for a in argv if a.split("=", 1)[0] not in own_keys]
+    bad = [a for a in rest if "=" not in a]
+    err = f"unexpected argument '{bad[0]}'; arguments are key=value" if bad else entry.check_group_overrides(rest)
+    if err:
+        print(f"{name}: {err}", file=sys.stderr)
+        sys.exit(2)
+    return opts, rest
+
+
+def composed(name: str, overrides: list[str], defaults: dict[str, str] | None = None):
+    """`compose` with the stages' one-line answers to an unknown key or a bad value (exit 2)."""
+    from hydra.errors import ConfigCompositionException, OverrideParseException
+
+    from src.config_checks import ConfigValueError, check
+
+    try:
+        cfg = compose(overrides, defaults)
+        check(cfg)
+    except (ConfigCompositionException, OverrideParseException) as e:
+        print(f"{name}: {entry.composition_error(e)}", file=sys.stderr)
+        sys.exit(2)
+    except ConfigValueError as e:
+        print(f"{name}: {e}", file=sys.stderr)
+        sys.exit(2)
+    return cfg
 
 
 def per_finger_mm(side, err: np.ndarray) -> dict[str, float]:
@@ -61,8 +94,11 @@ def run_ours(hand: HandModel, demo, settings: RetargetSettings, device, threads:
 
 
 def _dex_config(hand_cfg, side) -> dict:
-    src = hand_cfg["source"]
-    urdf = (REPO / src["root"] / src["dir"] / hand_cfg[side.side]["urdf"]).resolve()
+    from src.sim.build import urdf_path  # hand.source.root, or DEXMACHINA_HANDS_SRC as the hand builder reads it
+
+    urdf = urdf_path(hand_cfg, side.side)
+    if not urdf.is_file():
+        raise StageError(f"{urdf}: URDF not found; dex-retargeting needs the vendor files (set DEXMACHINA_HANDS_SRC)")
     n = len(side.retarget.target_links)
     return {
         "type": "vector",
@@ -85,7 +121,12 @@ def run_dex(hand: HandModel, hand_cfg, demo, starts: dict[str, np.ndarray]):
         return None, None
     builders = {}
     for sm in hand.sides:
-        rt = RetargetingConfig.from_dict(_dex_config(hand_cfg, sm)).build()
+        try:
+            dex_cfg = _dex_config(hand_cfg, sm)
+        except StageError as e:
+            print(f"dex-retargeting skipped: {e}")
+            return None, None
+        rt = RetargetingConfig.from_dict(dex_cfg).build()
         order = [rt.joint_names.index(j) for j in sm.joints]
         full = np.zeros(len(rt.joint_names))
         full[order] = sm.expand_mimic(starts[sm.side])
@@ -120,9 +161,8 @@ def _fmt(err: dict[str, dict[str, float]]) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    opts = {a.split("=", 1)[0]: a.split("=", 1)[1] for a in argv if a.split("=", 1)[0] in BENCH_KEYS}
-    cfg = compose([a for a in argv if a.split("=", 1)[0] not in BENCH_KEYS])
+    opts, rest = command_line("retarget-bench", DESCRIPTION, BENCH_KEYS, argv)
+    cfg = composed("retarget-bench", rest)
     repeats = int(opts.get("repeats", 3))
     demo = load(demo_path(cfg), "demo")
     hand = load_hand(cfg.hand)

@@ -8,7 +8,6 @@ Builds the artifacts it needs. Prints the PNG's path last.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import matplotlib
@@ -24,6 +23,7 @@ from src.retarget.pipeline import demo_path  # noqa: E402
 from src.sim.handmodel import load_hand  # noqa: E402
 
 SHOW_KEYS = ("frames", "out")
+DESCRIPTION = "a picture of a few frames: human joints, robot keypoints and fingertips, contacts"
 
 
 def _base_to_world(p: np.ndarray, pos: np.ndarray, quat: np.ndarray) -> np.ndarray:
@@ -89,12 +89,10 @@ def _settings(cfg):
 
 
 def main(argv: list[str] | None = None) -> None:
-    from src.retarget.bench import compose
+    from src.retarget.bench import command_line, composed
 
-    argv = list(sys.argv[1:] if argv is None else argv)
-    opts = {a.split("=", 1)[0]: a.split("=", 1)[1] for a in argv if a.split("=", 1)[0] in SHOW_KEYS}
-    rest = [a for a in argv if a.split("=", 1)[0] not in SHOW_KEYS]
-    cfg = compose(rest if any(a.startswith("clip=") for a in rest) else [*rest, "clip=lidbox-0-100"])
+    opts, rest = command_line("retarget-show", DESCRIPTION, SHOW_KEYS, argv)
+    cfg = composed("retarget-show", rest, {"clip": "clip=lidbox-0-100"})
     frames = [int(f) for f in opts.get("frames", "0,40,80").split(",")]
     default = Path(str(cfg.paths.outputs)) / "show" / f"retarget-{cfg.hand.name}-{cfg.clip.name}.png"
     print(draw(cfg, frames, Path(opts.get("out", default))))

@@ -19,18 +19,17 @@ import torch
 
 from src import artifacts
 from src.entry import StageError
+from src.rundir import UNNAMED_KEYS
 
-# Keys that may differ between an interrupted run and its continuation (budget and bookkeeping only).
+# Keys that may differ between an interrupted run and its continuation: the budget, the evaluations during
+# training, and every key that does not name the run directory (src/rundir.py), such as where files live.
 RESUMABLE_KEYS = (
     "rl.max_iterations",
     "rl.max_minutes",
     "rl.eval_every",
-    "rl.checkpoint_every",
-    "logger",
-    "dry_run",
-    "eval",
-    "device",
-    "paths",
+    "run.variant",  # the directory's name says it; runs from before run.variant existed lack the key
+    "run.overrides",
+    *UNNAMED_KEYS,
 )
 
 
