@@ -18,6 +18,7 @@ from omegaconf import DictConfig, OmegaConf
 from src import artifacts
 from src.artifacts import Provenance
 from src.entry import StageError, stage_main
+from src.progress import Progress
 
 log = logging.getLogger("evaluate")
 
@@ -48,7 +49,8 @@ def evaluate_run(cfg: DictConfig, run_dir: Path, checkpoint: Path | None) -> Pat
                 f"{checkpoint}: trained with obs {state['obs_dim']} / actions {state['act_dim']}, "
                 f"this environment has {env.obs_dim} / {env.act_dim}"
             )
-    achieved, alive = rollout(env, policy)
+    what = f"evaluate {checkpoint.name if checkpoint else 'replay'} ({episodes} episodes)"
+    achieved, alive = rollout(env, policy, Progress(what, env.T - 1, unit="frame"))
     s = score(achieved, alive, env.task.obj, env.task.part_points, float(cfg.eval.tau_max), int(cfg.eval.thresholds))
     auc = s["add_auc"]
     mean, std = auc.mean().item(), auc.std(unbiased=False).item()

@@ -12,6 +12,7 @@ from collections.abc import Callable
 import torch
 
 from src.eval import metrics
+from src.progress import Progress
 from src.rl.curriculum import Gains
 from src.rl.env import BimanualEnv
 
@@ -28,9 +29,10 @@ def evaluation_mode(env: BimanualEnv) -> None:
 
 @torch.no_grad()
 def rollout(
-    env: BimanualEnv, policy: Callable[[torch.Tensor], torch.Tensor] | None
+    env: BimanualEnv, policy: Callable[[torch.Tensor], torch.Tensor] | None, progress: Progress | None = None
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    """One episode per world. Returns achieved object states (E, T, 8) and the alive mask (E, T)."""
+    """One episode per world. Returns achieved object states (E, T, 8) and the alive mask (E, T).
+    `progress` is told the frames stepped (the worlds step together)."""
     evaluation_mode(env)
     E, T = env.num_envs, env.T
     env.reset(torch.ones(E, dtype=torch.bool, device=env.device))
@@ -39,11 +41,15 @@ def rollout(
     achieved[:, 0] = env.read().obj
     obs = env.observe()
     zeros = torch.zeros(E, env.act_dim, device=env.device)
+    if progress is not None:
+        progress.update(0)
     for t in range(1, T):
         action = policy(obs) if policy is not None else zeros
         obs, _, _, info = env.step(action)
         achieved[:, t] = info["obj"]
         alive[:, t] = alive[:, t - 1] & ~info["failed"]
+        if progress is not None:
+            progress.update(t)
     return achieved, alive
 
 

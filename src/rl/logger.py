@@ -1,14 +1,20 @@
 """One logger for training: a CSV row per iteration in the run directory, optional Weights & Biases
 (offline unless configured otherwise), and a progress line on the terminal (stderr, so the last line of
-stdout stays the run directory)."""
+stdout stays the run directory): iteration i/N, time elapsed and left, then the run's numbers.
+
+The CSV follows the checkpoints: a resumed run first drops the rows after the iteration it resumes from,
+a run that starts over (no checkpoint) starts a new file, so no iteration is ever logged twice."""
 
 from __future__ import annotations
 
 import csv
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Any
+
+from src.progress import clock, eta
 
 COLUMNS = (
     "iteration",
@@ -53,8 +59,11 @@ class Logger:
     def __init__(self, run_dir: Path, cfg: Any, resume_from: int | None = None):
         self.path = run_dir / "log.csv"
         self.print_every = int(cfg.get("print_every", 1))
-        if resume_from is not None and self.path.exists():
-            self._truncate(resume_from)
+        self.total: int | None = None
+        self.budget_s: float | None = None
+        self._times: list[float] = []  # seconds per iteration in this process
+        if self.path.exists():
+            self._truncate(resume_from or 0)
         new = not self.path.exists()
         self._file = self.path.open("a", newline="")
         self._csv = csv.DictWriter(self._file, fieldnames=COLUMNS, extrasaction="ignore")
@@ -73,22 +82,39 @@ class Logger:
                 id=_wandb_id(run_dir),
             )
 
+    def budget(self, iterations: int, seconds: float) -> None:
+        """The training budget, for `it i/N` and the time left on the progress line."""
+        self.total, self.budget_s = int(iterations), float(seconds)
+
     def _truncate(self, last_iteration: int) -> None:
-        """Drop rows logged after the checkpoint a resumed run continues from."""
+        """Drop rows logged after the checkpoint a resumed run continues from (all rows: a fresh start)."""
         with self.path.open(newline="") as f:
-            rows = [r for r in csv.DictReader(f) if int(r["iteration"]) <= last_iteration]
-        with self.path.open("w", newline="") as f:
+            rows = [r for r in csv.DictReader(f) if _iteration(r) is not None and _iteration(r) <= last_iteration]
+        tmp = self.path.with_name(f".{self.path.name}.tmp")
+        with tmp.open("w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
             w.writeheader()
             w.writerows(rows)
+        os.replace(tmp, self.path)
 
     def log(self, row: dict[str, Any]) -> None:
         self._csv.writerow({k: _fmt(row.get(k)) for k in COLUMNS})
         self._file.flush()
         if self._wandb is not None:
             self._wandb.log({k: v for k, v in row.items() if isinstance(v, int | float)}, step=row["iteration"])
+        if isinstance(row.get("time_iteration_s"), int | float):
+            self._times.append(float(row["time_iteration_s"]))
         if row["iteration"] % self.print_every == 0:
-            print(progress_line(row), file=sys.stderr, flush=True)
+            print(progress_line(row, self._budget_part(row)), file=sys.stderr, flush=True)
+
+    def _budget_part(self, row: dict[str, Any]) -> str | None:
+        """'it 12/1000 | 0:41 elapsed | ETA 9:19' (None without a budget)."""
+        if self.total is None:
+            return None
+        wall = float(row.get("wall_s") or 0.0)
+        rate = sum(self._times) / len(self._times) if self._times else None
+        left = eta(int(row["iteration"]), self.total, wall, rate, self.budget_s)
+        return f"it {row['iteration']}/{self.total} | {clock(wall)} elapsed | ETA {clock(left)}"
 
     def close(self) -> None:
         self._file.close()
@@ -102,9 +128,17 @@ def _fmt(v: Any) -> Any:
     return "" if v is None else v
 
 
-def progress_line(r: dict[str, Any]) -> str:
+def _iteration(row: dict[str, Any]) -> int | None:
+    try:
+        return int(row["iteration"])
+    except (KeyError, TypeError, ValueError):
+        return None  # a torn last line (killed while writing): dropped
+
+
+def progress_line(r: dict[str, Any], head: str | None = None) -> str:
+    """One terminal line per iteration; `head` replaces the plain iteration number (the budget part)."""
     parts = [
-        f"it {r['iteration']:5d}",
+        head or f"it {r['iteration']:5d}",
         f"{r.get('env_steps_per_s', 0):9.0f} steps/s",
         f"task {r.get('task', 0):.3f}",
         f"imi {r.get('imitation', 0):.3f}",

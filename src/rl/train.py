@@ -4,13 +4,16 @@ The loop, written out: collect `horizon` steps from every world -> PPO update (T
 -> curriculum update -> log -> checkpoint -> (every `eval_every` iterations) ADD-AUC evaluation. It stops
 at `rl.max_iterations` or `rl.max_minutes`, then evaluates the best checkpoint (src/eval/evaluate.py).
 Re-running the same command continues an interrupted run from its `last.pt` (same iteration, curriculum
-and optimiser state); a finished run is not trained again. The last stdout line is the run directory.
+and optimiser state); a finished run is not trained again. One process at a time works in a run directory
+(src/runlock.py); SIGINT/SIGTERM stop at the end of an iteration with `last.pt` saved (src/rl/signals.py).
+The last stdout line is the run directory.
 """
 
 from __future__ import annotations
 
 import logging
 import math
+import shutil
 import time
 from collections import deque
 from pathlib import Path
@@ -18,13 +21,16 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from src.artifacts import write_text_atomic
 from src.entry import StageError, stage_main
 from src.rl import checkpoint as ckpt
+from src.rl import signals
 from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum
 from src.rl.env import BimanualEnv, make_env
 from src.rl.logger import Logger
 from src.rl.ppo import PPO, PPOConfig
 from src.rl.rollout import collect, make_buffer, profiled
+from src.runlock import RunLock
 
 log = logging.getLogger("train")
 
@@ -133,6 +139,7 @@ class Trainer:
         cfg, env = self.cfg, self.env
         logger = Logger(self.run_dir, cfg.logger, resume_from=self.iteration if self.iteration else None)
         start, budget = time.perf_counter() - self.wall, 60.0 * float(cfg.rl.max_minutes)
+        logger.budget(int(cfg.rl.max_iterations), budget)  # it i/N, elapsed and ETA on the progress line
         self.progress = lambda: max(self.iteration / int(cfg.rl.max_iterations), (time.perf_counter() - start) / budget)
         settings = apply_curriculum(self.curriculum, env, self.progress(), self.gen)
         if cfg.env.get("stagger", True):
@@ -150,7 +157,11 @@ class Trainer:
         stepper, policy, reward_fn = env, self.ppo.act, self.ppo.return_norm
         if cfg.rl.get("profile", False):
             stepper, policy, reward_fn = profiled(env, policy, reward_fn, parts)
-        while self.iteration < int(cfg.rl.max_iterations) and time.perf_counter() - start < budget:
+        while (
+            not signals.stop_requested()
+            and self.iteration < int(cfg.rl.max_iterations)
+            and time.perf_counter() - start < budget
+        ):
             t0 = time.perf_counter()
             parts.clear()
             obs, infos = collect(stepper, policy, buffer, obs, reward_fn)
@@ -269,49 +280,86 @@ def best_rule(rl: DictConfig) -> str:
     return rule
 
 
+STALE_ON_FRESH_START = ("log.csv", "best.pt", "policy.npz", "eval")  # what an earlier attempt left
+
+
 def prepare_run_dir(cfg: DictConfig, run_dir: Path) -> dict | None:
-    """Create the run directory with its resolved config; return a checkpoint to resume from, if any."""
+    """Create the run directory with its resolved config; return a checkpoint to resume from, if any.
+
+    Without `last.pt` the run starts over: what an earlier attempt left (its log, best.pt, policy, evaluations)
+    goes, so none of it passes for this run's. A resumed run keeps its log up to the checkpoint (Logger) and
+    drops a best.pt saved after it."""
     resolved = OmegaConf.to_container(cfg, resolve=True)
     last = run_dir / "last.pt"
     state = None
     if last.exists():
-        state = ckpt.load(last)
+        try:
+            state = ckpt.load(last)
+        except StageError as e:
+            raise StageError(f"{e}; remove it to train this run from the start") from None
         diff = ckpt.config_difference(state["config"], resolved)
         if diff:
             raise StageError(
                 f"{run_dir} holds a run with another config ({diff}); pick another run.tag=... or remove the directory"
             )
+        _drop_later_best(run_dir, int(state["iteration"]))
+    elif cfg.method.learn:
+        stale = [run_dir / n for n in STALE_ON_FRESH_START if (run_dir / n).exists()]
+        if stale:
+            log.warning("%s: no last.pt, starting over; removing %s", run_dir, ", ".join(p.name for p in stale))
+        for p in stale:
+            shutil.rmtree(p) if p.is_dir() else p.unlink()
     run_dir.mkdir(parents=True, exist_ok=True)
-    OmegaConf.save(OmegaConf.create(resolved), run_dir / "config.yaml")
+    write_text_atomic(run_dir / "config.yaml", OmegaConf.to_yaml(OmegaConf.create(resolved)))
+    if cfg.run.get("overrides"):
+        write_text_atomic(run_dir / "overrides.yaml", OmegaConf.to_yaml(OmegaConf.create(list(cfg.run.overrides))))
     return state
+
+
+def _drop_later_best(run_dir: Path, iteration: int) -> None:
+    """A best.pt saved after the checkpoint a run resumes from belongs to iterations that are trained again."""
+    best = run_dir / "best.pt"
+    if not best.exists():
+        return
+    try:
+        at = int(ckpt.load(best)["iteration"])
+    except (StageError, KeyError, TypeError, ValueError):
+        at = None
+    if at is None or at > iteration:
+        log.warning("%s: from iteration %s, after last.pt's %d (or unreadable); removed", best, at, iteration)
+        best.unlink()
 
 
 def train(cfg: DictConfig) -> Path:
     began = time.perf_counter()
     run_dir = Path(cfg.run.dir)
-    state = prepare_run_dir(cfg, run_dir)
-    if not cfg.method.learn:
+    with RunLock(run_dir):
+        state = prepare_run_dir(cfg, run_dir)
+        if not cfg.method.learn:
+            from src.eval.evaluate import evaluate_run
+
+            log.info("%s does not learn: evaluating the replay of the retargeted joints", cfg.method.name)
+            evaluate_run(cfg, run_dir, None)
+            return run_dir
+        trainer = Trainer(cfg, run_dir)
+        if state is not None:
+            trainer.restore(state)
+            log.info("resuming %s at iteration %d", run_dir, trainer.iteration)
+        if not trainer.finished:
+            trainer.setup += time.perf_counter() - began  # total_s in log.csv counts it: time to solve includes it
+            with signals.graceful_stop():
+                trainer.run()
+            signals.raise_if_stopped(trainer.iteration, run_dir)
         from src.eval.evaluate import evaluate_run
 
-        log.info("%s does not learn: evaluating the replay of the retargeted joints", cfg.method.name)
-        evaluate_run(cfg, run_dir, None)
-        return run_dir
-    trainer = Trainer(cfg, run_dir)
-    if state is not None:
-        trainer.restore(state)
-        log.info("resuming %s at iteration %d", run_dir, trainer.iteration)
-    if not trainer.finished:
-        trainer.setup += time.perf_counter() - began  # total_s in log.csv counts it: time to solve includes it
-        trainer.run()
-    from src.eval.evaluate import evaluate_run
-
-    evaluate_run(cfg, run_dir, run_dir / f"{cfg.eval.checkpoint}.pt")
+        evaluate_run(cfg, run_dir, run_dir / f"{cfg.eval.checkpoint}.pt")
     return run_dir
 
 
 @stage_main("train", "PPO with the virtual-object-controller curriculum (or a baseline method)")
 def main(cfg: DictConfig) -> Path | None:
     if cfg.dry_run:
+        log.info("run directory: %s", cfg.run.dir)
         print(job_line(cfg), flush=True)
         return None
     run_dir = train(cfg)

@@ -34,6 +34,8 @@ import mujoco
 import numpy as np
 import warp as wp
 
+from src.progress import Progress
+
 log = logging.getLogger("warp_compile")
 
 REPO = Path(__file__).resolve().parents[3]  # workers run `python -m src...` from here
@@ -227,8 +229,10 @@ def precompile(
             log.warning("%d kernel-compile workers failed; their modules compile here", failed)
         made = len(todo) - len(missing(variants, device))  # counted in the cache, not assumed
     t1 = time.perf_counter()
-    for module, bd in variants:
+    progress = Progress("kernels: loading (compiling what the cache lacks)", len(variants), unit="module")
+    for i, (module, bd) in enumerate(variants):
         module.load(device, bd)
+        progress.update(i + 1)
     stats = {"variants": float(len(variants)), "cached": float(len(variants) - len(todo))}
     stats |= {"compiled_by_workers": float(made), "workers_s": t1 - t0, "load_s": time.perf_counter() - t1}
     log.info(
@@ -262,8 +266,13 @@ def prebuild(
         options = module.resolved_options[bd]
         return module._compile(None, output_arch=target.arch, use_ptx=use_ptx, options=options)
 
+    progress = Progress(f"prebuild sm_{target.arch}", len(variants), unit="module")
+    progress.update(0)
+    compiled = 0
     with ThreadPoolExecutor(max(1, threads)) as pool:  # NVRTC runs outside Warp's codegen lock
-        compiled = sum(pool.map(compile_one, variants))
+        for i, ok in enumerate(pool.map(compile_one, variants)):
+            compiled += ok
+            progress.update(i + 1)
     cache = wp.config.kernel_cache_dir
     present = sum(
         os.path.exists(
