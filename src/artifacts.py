@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import logging
 import os
 import tempfile
 import zipfile
@@ -30,6 +31,7 @@ from typing import IO, Any
 
 import numpy as np
 
+log = logging.getLogger("artifacts")
 SCHEMA_ENTRY = "__schema__"
 SIDES = ("left", "right")
 
@@ -377,13 +379,20 @@ def stored_key(path: str | os.PathLike, kind: str) -> str | None:
 
 
 def load_if_current(path: str | os.PathLike, kind: str, key: str) -> Artifact | None:
-    """The artifact at `path` if it exists, validates and was made for provenance `key`; else None."""
-    if stored_key(path, kind) != key:
+    """The artifact at `path` if it exists, validates and was made for provenance `key`; else None, with a
+    warning line naming the file and what is wrong when a file is there but unusable (it is rebuilt)."""
+    path = Path(path)
+    if not path.exists():
         return None
     try:
-        return load(path, kind)
-    except ArtifactError:
+        art = load(path, kind)
+    except ArtifactError as e:
+        log.warning("cached %s is unusable, rebuilding it: %s", kind, e)
         return None
+    if art.key != key:
+        log.info("%s was made with other settings (provenance %s, now %s); rebuilding it", path, art.key, key)
+        return None
+    return art
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:

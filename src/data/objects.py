@@ -12,7 +12,9 @@ the hulls) and written as explicit <inertial> elements, so the numbers are known
 not depend on how MuJoCo treats overlapping hulls. Mesh files sit next to object.xml (relative paths).
 
 CoACD is slow, so each decomposition is cached in `<cache>/coacd/<sha256 of mesh + parameters>.npz`; a
-whole asset folder is keyed by a hash of its meshes and parameters and reused when present.
+whole asset folder is keyed by a hash of its meshes and parameters and reused when present. A cached entry
+or folder that does not pass its check (`check_object_asset`: files present and non-empty, the model
+compiles) is reported on a warning line with its path and reason, then rebuilt.
 """
 
 from __future__ import annotations
@@ -26,9 +28,11 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+from xml.etree import ElementTree
 
 import mujoco
 import numpy as np
@@ -175,6 +179,8 @@ def _run_coacd(mesh: Mesh, params: CoacdParams, out: Path) -> bool:
         src = Path(tmp) / "in.npz"
         np.savez(src, vertices=mesh.vertices, faces=mesh.faces, params=np.array(json.dumps(params.run_kwargs())))
         env = {**os.environ, "PYTHONPATH": str(REPO_ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+        t0 = time.perf_counter()
+        log.info("CoACD: decomposing a part of %d faces (at most %.0f s)", len(mesh.faces), params.timeout_s)
         try:
             r = subprocess.run(
                 [sys.executable, "-m", "src.data.coacd_run", str(src), str(out)],
@@ -189,6 +195,7 @@ def _run_coacd(mesh: Mesh, params: CoacdParams, out: Path) -> bool:
     if r.returncode != 0 or not out.exists():
         log.warning("CoACD failed (exit %s: %s); using one convex hull", r.returncode, r.stderr.strip()[-300:])
         return False
+    log.info("CoACD: done in %.1f s", time.perf_counter() - t0)
     return True
 
 
@@ -199,9 +206,13 @@ def convex_decomposition(mesh: Mesh, params: CoacdParams, cache_dir: Path) -> li
     path = cache / f"{_coacd_key(mesh, params)}.npz"
     if path.exists():
         try:
-            return _unpack_hulls(path)
-        except (OSError, ValueError, KeyError):
-            path.unlink(missing_ok=True)  # a damaged cache entry is simply recomputed
+            hulls = _unpack_hulls(path)
+            if not hulls or any(len(h.vertices) == 0 or len(h.faces) == 0 for h in hulls):
+                raise ValueError("a hull without vertices or faces")
+            return hulls
+        except (OSError, ValueError, KeyError, EOFError) as e:
+            log.warning("cached CoACD hulls %s are unusable (%s); decomposing again", path, e)
+            path.unlink(missing_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=".coacd-", suffix=".npz", dir=cache)
     os.close(fd)
     try:
@@ -397,11 +408,12 @@ def build_object_asset(
     cache_dir = Path(cache_dir)
     key = asset_key(parts, hinge_range, params)
     folder = cache_dir / "objects" / f"{parts.name}-{key}"
-    if (folder / "asset.json").exists():
-        try:
+    if folder.exists():
+        problem = check_object_asset(folder)
+        if problem is None:
             return load_object_asset(folder)
-        except (OSError, ValueError, KeyError):
-            shutil.rmtree(folder, ignore_errors=True)
+        log.warning("cached object model %s is unusable (%s); rebuilding it", folder, problem)
+        shutil.rmtree(folder, ignore_errors=True)
     folder.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{parts.name}-", dir=folder.parent))
     try:
@@ -415,6 +427,32 @@ def build_object_asset(
         shutil.rmtree(tmp, ignore_errors=True)
     log.info("object model %s", folder)
     return load_object_asset(folder)
+
+
+def check_object_asset(folder: str | os.PathLike) -> str | None:
+    """Why a built object folder cannot be used (a file missing, empty or unreadable, a model that does not
+    compile), or None when it can."""
+    folder = Path(folder)
+    xml = folder / "object.xml"
+    for f in (folder / "asset.json", folder / "part_points.npy", xml):
+        if not f.is_file() or f.stat().st_size == 0:
+            return f"{f.name} is missing or empty"
+    try:
+        meshes = [m.attrib["file"] for m in ElementTree.parse(xml).getroot().iter("mesh")]
+    except (ElementTree.ParseError, KeyError) as e:
+        return f"object.xml: {e}"
+    for name in meshes:
+        f = folder / name
+        if not f.is_file() or f.stat().st_size == 0:
+            return f"{name} is missing or empty"
+    try:
+        asset = load_object_asset(folder)
+        mujoco.MjModel.from_xml_path(str(xml))
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        return f"{type(e).__name__}: {str(e).strip().splitlines()[0] if str(e).strip() else ''}"
+    if asset.part_points.ndim != 3 or not np.isfinite(asset.part_points).all():
+        return "part_points.npy is not a finite (2, P, 3) array"
+    return None
 
 
 def load_object_asset(folder: str | os.PathLike) -> ObjectAsset:

@@ -26,7 +26,7 @@ from src.artifacts import Provenance
 from src.data import arctic, dexmachina
 from src.data.clips import SYNTHETIC_OBJECTS, Clip, parse_clip
 from src.data.demo import object_xml
-from src.data.objects import ObjectParams, build_object_asset
+from src.data.objects import ObjectParams, build_object_asset, check_object_asset
 from src.data.sequence import SIDES, SourceSequence, hinge_range, resample, slice_clip
 from src.data.synthetic import FPS as SYNTHETIC_FPS
 from src.data.synthetic import ensure_synthetic, synthetic_info, synthetic_key
@@ -101,10 +101,12 @@ def resolve_format(data: DictConfig, clip: Clip) -> str:
         raise StageError(
             f"clip {clip.name}: unknown synthetic object '{clip.obj}'; valid: {', '.join(SYNTHETIC_OBJECTS)}"
         )
+    if fmt == "synthetic" or fmt == "auto" and clip.obj in SYNTHETIC_OBJECTS:
+        if data.root is not None:
+            log.warning("data.root=%s is ignored: clip %s is built-in synthetic data", data.root, clip.name)
+        return "synthetic"
     if fmt != "auto":
         return fmt
-    if clip.obj in SYNTHETIC_OBJECTS:
-        return "synthetic"
     if data.root is None:
         raise StageError(
             f"clip {clip.name}: '{clip.obj}' is not a built-in synthetic object ({', '.join(SYNTHETIC_OBJECTS)}); "
@@ -253,9 +255,12 @@ def prepare_demo(cfg: DictConfig) -> Path:
     prov = provenance(cfg, clip, source)
     path = demo_path(cfg, clip, fmt, prov.key)
     art = artifacts.load_if_current(path, "demo", prov.key)
-    if art is not None and object_xml(art).is_file():
-        log.info("demo %s is current", path)
-        return path
+    if art is not None:
+        problem = check_object_asset(object_xml(art).parent)
+        if problem is None:
+            log.info("demo %s is current", path)
+            return path
+        log.warning("demo %s: its object model %s is unusable (%s); rebuilding", path, object_xml(art).parent, problem)
     t0 = time.time()
     build_demo(cfg, clip, source, path, prov)
     log.info("demo %s written in %.1f s", path, time.time() - t0)
