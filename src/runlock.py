@@ -81,11 +81,9 @@ class Holder:
     def read(cls, path: Path) -> Holder | None:
         try:
             d = json.loads(path.read_text() or "null")
-            return (
-                None
-                if d is None
-                else cls(int(d["pid"]), str(d["host"]), str(d["started"]), str(d["command"]), d.get("ticks"))
-            )
+            if d is None:
+                return None
+            return cls(int(d["pid"]), str(d["host"]), str(d["started"]), str(d["command"]), d.get("ticks"))
         except (OSError, ValueError, KeyError, TypeError):
             return None  # empty (released) or unreadable: nobody to name
 
