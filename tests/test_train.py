@@ -77,6 +77,7 @@ def test_a_killed_run_resumes_bit_for_bit(outputs):
         "method=ours",
         f"paths.outputs={outputs}",
         "eval.episodes=2",
+        "run.variant=",  # the two commands differ in their tag only: keep the directories' names plain
         "rl.checkpoint_every=1",
         "rl.max_epochs=12",
         "method.curriculum.window=2",  # decays as soon as two episodes ended: the gains change on the way

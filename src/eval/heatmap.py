@@ -2,8 +2,9 @@
 each folder of `eval.sweep_dir=[a,b]`, summarised as the hand x clip ADD-AUC heatmap (one panel per
 method), a grouped bar chart of methods per clip, and the same numbers as Markdown and CSV tables (mean
 and std over seeds, and the minutes of training behind them). Cells without a run say so. A run trained
-with a `run.tag` counts as its own method, `<method><tag>` (e.g. `ours-pace_true`), so variants stay
-apart instead of passing for extra seeds; one run found twice counts once. The last line printed is the
+with a `run.tag` or with overrides that name its directory (`run.variant`) counts as its own method,
+`<method><tag><variant>` (e.g. `ours-pace_true`, `ours-rl.ppo.lr_0.001`), so variants stay apart instead of
+passing for extra seeds; one run found twice counts once. The last line printed is the
 heatmap PNG.
 """
 

@@ -41,7 +41,8 @@ OPTIONAL = {"iteration", "env_steps", "train_wall_s", "floor"}  # a replay train
 def summarise(art: Artifact, name: str, floor: float | None) -> dict[str, Any]:
     """The summary of a loaded eval artifact `art` of checkpoint `name` (its file's stem before -eval)."""
     m = art.meta
-    tag = art.provenance.config.get("run", {}).get("run", {}).get("tag") or ""
+    named = art.provenance.config.get("run", {}).get("run", {})
+    tag = (named.get("tag") or "") + (named.get("variant") or "")  # run.tag, then the overrides' name
     auc = [round(float(a), 6) for a in art["add_auc"]]
     alive = [int(n) for n in art["alive"].sum(axis=1)]
     mean = sum(auc) / len(auc)
