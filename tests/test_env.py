@@ -254,3 +254,29 @@ def test_per_world_gravity_and_friction(world):
     assert abs(dz[0]) < 1e-3 and dz[1] > 0.05  # weightless in world 0 only
     m0, m1 = env.backend.models
     assert (m1.geom_friction[:, 0] == 0.5 * m0.geom_friction[:, 0]).all()
+
+
+def test_conditions_are_one_object_that_evaluation_resets_without_touching_the_terminations(world):
+    import dataclasses
+
+    from src.rl.conditions import Conditions
+
+    env = make_env(world, B=2, **HELD_UP)
+    env.terminations = dataclasses.replace(env.terminations, max_errors=(0.0, 0.05, 0.0))
+    terminations = env.terminations
+    friction0 = env.backend.models[0].geom_friction[:, 0].copy()
+    env.set_conditions(Conditions(gains=gains(2), gravity=(0.0, 0.0, -2.0), friction=4.0, limits=(0.1, 0.1, 1.0)))
+    assert env.backend.models[1].opt.gravity[2] == pytest.approx(-2.0)
+    assert (env.backend.models[1].geom_friction[:, 0] == 4.0 * friction0).all()
+    snapshot = env.state_dict()
+    env.set_conditions(Conditions.evaluation(2))
+    assert env.backend.models[1].opt.gravity[2] == pytest.approx(-9.81)  # the scene's own gravity again
+    assert (env.backend.models[1].geom_friction[:, 0] == friction0).all()
+    assert (env.object_controller.gains.kp == 0).all()
+    assert env.terminations is terminations  # evaluation changes conditions, not the run's settings
+    infos = [env.step(zeros(env), auto_reset=False)[3] for _ in range(30)]
+    assert not any(i["failed"].any() for i in infos)  # whole episodes: no early reset, no error limit
+    env.load_state_dict(snapshot)  # the training's conditions come back with a snapshot
+    assert env.conditions.limits == (0.1, 0.1, 1.0) and env.conditions.friction == 4.0
+    assert (env.object_controller.gains.kp == gains(2).kp).all()
+    assert env.backend.models[0].opt.gravity[2] == pytest.approx(-2.0)

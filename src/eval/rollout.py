@@ -7,24 +7,20 @@ later frames are failures at every ADD threshold.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 
 import torch
 
 from src.eval import metrics
 from src.progress import Progress
+from src.rl.conditions import Conditions
 from src.rl.env import BimanualEnv
-from src.sim.virtual_controller import Gains
 
 
 def evaluation_mode(env: BimanualEnv) -> None:
-    """Virtual controller off, nominal physics; episodes end only when the object falls (or a world fails)."""
-    env.set_gains(Gains.zeros(env.num_envs, env.device))
-    env.set_gravity(torch.tensor([0.0, 0.0, -9.81]))
-    env.set_friction_scale(1.0)
-    env.limits = None
-    env.terminations = dataclasses.replace(env.terminations, early_task=0.0, max_errors=(0.0, 0.0, 0.0))
+    """The evaluation's conditions (`Conditions.evaluation`): virtual controller off, nominal physics, whole
+    episodes that end only when the object falls, a world fails or the clip ends."""
+    env.set_conditions(Conditions.evaluation(env.num_envs, env.device))
 
 
 @torch.no_grad()

@@ -16,6 +16,7 @@ ManipTrans curriculum sets its own) also end an episode on the keypoint, object 
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import torch
@@ -23,6 +24,7 @@ import torch
 from src.rl import observations as O
 from src.rl import rewards as R
 from src.rl.actions import ActionMap
+from src.rl.conditions import Conditions
 from src.rl.task import TaskData
 from src.sim.backends.base import SimBackend
 from src.sim.handmodel import HandModel
@@ -55,7 +57,7 @@ class TerminationConfig:
     early_task: float  # > 0: the early reset on the summed task reward (see the module docstring)
     early_interval: int  # steps
     # > 0 ends an episode whose error exceeds it (0: off): mean keypoint error (m), object position (m) and
-    # rotation (rad). The ManipTrans curriculum sets its own schedule of these (BimanualEnv.limits).
+    # rotation (rad). The ManipTrans curriculum sets its own schedule of these (Conditions.limits).
     max_errors: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
@@ -100,9 +102,8 @@ class BimanualEnv:
         self.targets = self.task.q_ref_act[0].expand(B, -1, -1).clone()  # (B, 2, A)
         self.ep_sums = torch.zeros(B, len(REWARD_TERMS), device=dev)  # weighted terms summed over the episode
         self.counted = torch.ones(B, dtype=torch.bool, device=dev)  # episode started at frame 0
-        self.gravity = torch.tensor(b.model.opt.gravity, dtype=torch.float32, device=dev)
-        self.limits: tuple[float, float, float] | None = None  # a curriculum's error limits (finger, pos, rot)
-        self.physics: dict = {}  # what set_gravity / set_friction_scale changed (as given: snapshots re-apply it)
+        self.nominal_gravity = tuple(float(g) for g in b.model.opt.gravity)
+        self.conditions = Conditions()  # what a curriculum or the evaluation set (src/rl/conditions.py)
         self.object_controller = None
         if self.layout.obj is not None:
             if self.controller == "weld":
@@ -155,42 +156,37 @@ class BimanualEnv:
         u = torch.rand(self.num_envs, generator=generator).to(self.device)
         self.reset(torch.ones_like(self.counted), (u * (self.T - 1)).long())
 
-    def set_gains(self, gains: Gains) -> None:
-        """The virtual object controller's gains, per world and DoF."""
+    def set_conditions(self, c: Conditions) -> None:
+        """The task's conditions (gains, gravity, friction, limits, early reset) from now on."""
         if self.object_controller is not None:
-            self.object_controller.set_gains(gains)
+            self.object_controller.set_gains(
+                c.gains if c.gains is not None else Gains.zeros(self.num_envs, self.device)
+            )
+        before = self.conditions  # physics is written only where it changes: an untouched model stays exact
+        if c.gravity != before.gravity:
+            gravity = c.gravity if c.gravity is not None else self.nominal_gravity
+            self.backend.set_gravity(torch.tensor(gravity, dtype=torch.float32, device=self.device))
+        if c.friction != before.friction:
+            self.backend.set_friction_scale(float(c.friction))
+        self.conditions = c
 
-    def set_gravity(self, gravity: torch.Tensor) -> None:
-        self.gravity = torch.as_tensor(gravity, dtype=torch.float32, device=self.device)
-        self.backend.set_gravity(self.gravity)
-        self.physics["gravity"] = self.gravity.cpu().clone()
-
-    def set_friction_scale(self, scale: float) -> None:
-        self.backend.set_friction_scale(float(scale))
-        self.physics["friction_scale"] = float(scale)
+    def set_gains(self, gains: Gains) -> None:
+        """Only the virtual object controller's gains, per world and DoF (the other conditions stay)."""
+        self.set_conditions(dataclasses.replace(self.conditions, gains=gains))
 
     # ------------------------------------------------------------------------ snapshots (exact resume)
     EPISODE_STATE = ("t", "steps", "targets", "ep_sums", "counted")
 
     def state_dict(self) -> dict:
-        """The episodes in flight and the task's settings: with `load_state_dict` the next step is the same."""
-        g = self.object_controller.gains if self.object_controller is not None else None
+        """The episodes in flight and the task's conditions: with `load_state_dict` the next step is the same."""
         return {
             "backend": self.backend.state_dict(),
             "episodes": {k: getattr(self, k).cpu().clone() for k in self.EPISODE_STATE},
-            "gains": None if g is None else {k: getattr(g, k).cpu().clone() for k in ("kp", "kv", "force", "strength")},
-            "physics": dict(self.physics),
-            "limits": self.limits,
+            "conditions": self.conditions.state_dict(),
         }
 
     def load_state_dict(self, state: dict) -> None:
-        if state["gains"] is not None:
-            self.set_gains(Gains(**{k: v.to(self.device) for k, v in state["gains"].items()}))
-        if "gravity" in state["physics"]:
-            self.set_gravity(state["physics"]["gravity"])
-        if "friction_scale" in state["physics"]:
-            self.set_friction_scale(state["physics"]["friction_scale"])
-        self.limits = state["limits"]
+        self.set_conditions(Conditions.from_state_dict(state["conditions"], self.device))
         self.backend.load_state_dict(state["backend"])
         for k, v in state["episodes"].items():
             setattr(self, k, v.to(self.device))
@@ -264,10 +260,10 @@ class BimanualEnv:
         """Why each world's episode ends now (B,) bool each: drop, early, limits, unstable."""
         c = self.terminations
         why = {"drop": s.obj[:, 2] < c.drop_below, "unstable": unstable}
-        if c.early_task > 0:
+        if c.early_task > 0 and self.conditions.early_reset:
             interval = (self.steps // c.early_interval) * c.early_interval  # (B,) the last whole interval
             why["early"] = (interval > 0) & (self.ep_sums[:, 0] < c.early_task * interval)
-        eps = self.limits or c.max_errors
+        eps = self.conditions.limits or c.max_errors
         if any(e > 0 for e in eps):
             e_finger, e_pos, e_rot = (e if e > 0 else float("inf") for e in eps)
             kp_err = (s.keypoints - self.task.kp_ref[self.t.clamp(max=self.T - 1)]).norm(dim=-1).mean((1, 2))

@@ -26,6 +26,7 @@ from src.artifacts import write_text_atomic
 from src.entry import StageError, stage_main
 from src.rl import checkpoint as ckpt
 from src.rl import signals
+from src.rl.conditions import Conditions
 from src.rl.curriculum import TERMS, ManipTransSchedule, VirtualControllerCurriculum
 from src.rl.env import BimanualEnv
 from src.rl.logger import Logger
@@ -57,14 +58,13 @@ def make_curriculum(method: DictConfig, max_epochs: int, episode_steps: int):
 
 
 def apply_curriculum(curriculum, env: BimanualEnv, epoch: int, generator: torch.Generator) -> dict[str, float]:
-    """Push the curriculum's current settings into the environment; return them for the log."""
+    """Set the task's conditions the curriculum gives for this epoch (src/rl/conditions.py); return its log."""
     if isinstance(curriculum, VirtualControllerCurriculum):
-        env.set_gains(curriculum.sample(env.num_envs, env.device, generator))
+        env.set_conditions(Conditions(gains=curriculum.sample(env.num_envs, env.device, generator)))
     elif isinstance(curriculum, ManipTransSchedule):
         v = curriculum.values(epoch)
-        env.set_gravity(torch.tensor([0.0, 0.0, -v["gravity"]]))
-        env.set_friction_scale(v["friction"])
-        env.limits = (v["eps_finger"], v["eps_pos"], v["eps_rot"])
+        limits = (v["eps_finger"], v["eps_pos"], v["eps_rot"])
+        env.set_conditions(Conditions(gravity=(0.0, 0.0, -v["gravity"]), friction=v["friction"], limits=limits))
     return curriculum.log() if curriculum is not None else {}
 
 
