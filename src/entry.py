@@ -32,20 +32,11 @@ from omegaconf import DictConfig, OmegaConf
 
 from src.artifacts import ArtifactError
 from src.data.clips import parse_clip
+from src.errors import StageError
 from src.settings import SettingsError
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 FILE_GROUPS = ("hand", "method", "sim", "rl", "eval", "logger")
-
-
-class StageError(Exception):
-    """Bad input or configuration: the message says what and where; exits with code 2."""
-
-
-class NotBuiltError(StageError):
-    """A stage or feature that a later issue builds; exits with code 3."""
-
-    exit_code = 3
 
 
 def group_options(group: str) -> list[str]:

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from src.entry import StageError
+from src.errors import StageError
 
 log = logging.getLogger("lock")
 LOCK_NAME = ".lock"

@@ -60,7 +60,7 @@ def test_missing_hand_surface_and_contacts_is_an_error(tmp_path):
 
     from src.artifacts import load
     from src.contact.pipeline import raw_contacts
-    from src.entry import StageError
+    from src.errors import StageError
 
     demo = load(demo_artifact(tmp_path / "demo.npz", write_box_object(tmp_path / "obj").parent, T=3), "demo")
     with pytest.raises(StageError, match="verts"):

@@ -8,7 +8,7 @@ from conftest import run_module
 from data_fixtures import T, make_arctic_raw, processed_dict, write_arctic_template, write_object_npy, write_processed
 
 from src.data.prepare import prepare_demo
-from src.entry import StageError
+from src.errors import StageError
 
 
 @pytest.fixture

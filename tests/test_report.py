@@ -14,7 +14,7 @@ import yaml
 from conftest import ROOT, last_line, run_module
 from omegaconf import OmegaConf
 
-from src.entry import StageError
+from src.errors import StageError
 from src.eval import report, results_index, summary
 
 PAGES = ["docs/results.md", "README.md"]

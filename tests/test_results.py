@@ -14,7 +14,7 @@ from conftest import last_line, run_module
 
 from src import artifacts
 from src.artifacts import ArtifactError, Provenance
-from src.entry import StageError
+from src.errors import StageError
 from src.eval import summary
 from src.eval.collect import collect, thin
 from src.eval.metrics import static_floor

@@ -14,7 +14,7 @@ import time
 import pytest
 from conftest import ROOT, run_module
 
-from src.entry import StageError
+from src.errors import StageError
 from src.rundir import variant
 from src.runlock import LOCK_NAME, STALE_S, RunDirBusy, RunLock
 

@@ -18,7 +18,7 @@ from omegaconf import DictConfig
 from src import artifacts
 from src.artifacts import SIDES, Artifact, Provenance
 from src.contact import approx as A
-from src.entry import StageError
+from src.errors import StageError
 from src.retarget.pipeline import _plain, artifact_path, clip_name, demo_path
 
 log = logging.getLogger("contact")

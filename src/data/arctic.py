@@ -29,7 +29,7 @@ from src.data.meshes import read_obj, submesh
 from src.data.objects import PartMeshes
 from src.data.rotations import aa_to_quat
 from src.data.sequence import SIDES, HandTrack, SourceSequence, check_lengths, checked, normalised
-from src.entry import StageError
+from src.errors import StageError
 
 ARCTIC_FPS = 30.0
 MM = 0.001

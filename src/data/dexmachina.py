@@ -25,7 +25,7 @@ from src.data.meshes import Mesh, read_obj
 from src.data.objects import PartMeshes
 from src.data.rotations import aa_to_quat
 from src.data.sequence import SIDES, HandTrack, SourceSequence, check_lengths, checked, normalised
-from src.entry import StageError
+from src.errors import StageError
 
 PART_MESH = "{part}_watertight_tiny.obj"
 DECOMP_RE = re.compile(r"_part(\d+)$")

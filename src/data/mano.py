@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse
 
 from src.data.rotations import aa_to_mat
-from src.entry import StageError
+from src.errors import StageError
 
 TIP_VERTICES = (744, 320, 443, 554, 671)  # thumb, index, middle, ring, pinky
 MODEL_FILES = {"left": "MANO_LEFT.pkl", "right": "MANO_RIGHT.pkl"}

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from src.entry import StageError
+from src.errors import StageError
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,7 @@ import trimesh
 from src.artifacts import canonical_json
 from src.data.meshes import Mesh, cap_holes, is_closed, surface_points, write_obj
 from src.data.rotations import mat_to_quat
-from src.entry import StageError
+from src.errors import StageError
 
 log = logging.getLogger("data.objects")
 BUILDER_VERSION = 1  # bump when the generated model changes for the same inputs

@@ -30,7 +30,8 @@ from src.data.objects import ObjectParams, build_object_asset, check_object_asse
 from src.data.sequence import SIDES, SourceSequence, hinge_range, resample, slice_clip
 from src.data.synthetic import FPS as SYNTHETIC_FPS
 from src.data.synthetic import ensure_synthetic, synthetic_info, synthetic_key
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 
 log = logging.getLogger("data.prepare")
 DATA_VERSION = 1  # bump when the demo arrays change for the same inputs and settings

@@ -15,7 +15,7 @@ import numpy as np
 from src.data.clips import Clip
 from src.data.objects import PartMeshes
 from src.data.rotations import continuous, slerp
-from src.entry import StageError
+from src.errors import StageError
 
 SIDES = ("left", "right")
 

@@ -18,7 +18,8 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from src.artifacts import write_text_atomic
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 
 
 def load_runs(root: Path) -> dict[str, list[dict]]:

@@ -18,7 +18,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from src import artifacts
 from src.artifacts import Provenance
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 from src.progress import Progress
 
 log = logging.getLogger("evaluate")

@@ -23,7 +23,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from src import artifacts
 from src.artifacts import ArtifactError, write_text_atomic
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 from src.eval import summary
 
 log = logging.getLogger("heatmap")

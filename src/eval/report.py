@@ -19,7 +19,8 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from src.artifacts import write_text_atomic
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 from src.eval import report_tables
 from src.eval.report_tables import Grid, short_card
 from src.eval.results_index import Folder, Index, Run, Table, load

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-from src.entry import StageError
+from src.errors import StageError
 from src.eval import curves, heatmap, summary
 from src.eval.collect import read_log
 from src.eval.results_index import Folder, Index, Table

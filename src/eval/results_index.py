@@ -17,7 +17,7 @@ from typing import Any
 
 import yaml
 
-from src.entry import StageError
+from src.errors import StageError
 
 KINDS = ("bench", "runs", "grid")
 

@@ -13,7 +13,8 @@ from __future__ import annotations
 import torch
 from omegaconf import DictConfig
 
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 
 
 def squeeze_actions(env, distance: torch.Tensor) -> torch.Tensor:

@@ -19,7 +19,7 @@ import torch
 
 from src import entry
 from src.artifacts import SIDES, load
-from src.entry import StageError
+from src.errors import StageError
 from src.retarget import replay as R
 from src.retarget.kinematic import TIP_NAMES, RetargetSettings, SideProblem, retarget_side
 from src.retarget.pipeline import _plain, demo_path, object_xml, resolve_device, torch_threads

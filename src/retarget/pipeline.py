@@ -21,7 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 from src import artifacts
 from src.artifacts import SIDES, Artifact, Provenance
 from src.data.demo import object_xml as demo_object_xml
-from src.entry import NotBuiltError, StageError
+from src.errors import NotBuiltError, StageError
 from src.retarget import replay as R
 from src.retarget.kinematic import RetargetSettings, SideProblem, retarget_side, tip_error_table
 from src.sim.backends import resolve_backend

@@ -27,7 +27,7 @@ import mujoco
 import numpy as np
 import torch
 
-from src.entry import StageError
+from src.errors import StageError
 from src.sim.backends import make_backend
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, initial_qpos

@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from src import artifacts
-from src.entry import StageError
+from src.errors import StageError
 from src.rundir import UNNAMED_KEYS
 
 # Keys that may differ between an interrupted run and its continuation: the budget, the evaluations during

@@ -18,7 +18,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from types import FrameType
 
-from src.entry import StageError
+from src.errors import StageError
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 _received: list[int] = []

@@ -23,7 +23,8 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 from src.artifacts import write_text_atomic
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 from src.rl import checkpoint as ckpt
 from src.rl import signals
 from src.rl.curriculum import TERMS, ManipTransSchedule, VirtualControllerCurriculum

@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from src.entry import StageError
+from src.errors import StageError
 from src.sim import infer
 from src.sim.urdf import UrdfRobot, parse_urdf
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import mujoco
 
-from src.entry import StageError
+from src.errors import StageError
 from src.sim import infer
 from src.sim.handmodel import REPO, _plain, build_settings, resolve, side_spec
 from src.sim.urdf import CONVERTER_VERSION, BuildSettings, SideSpec, UrdfRobot, convert, parse_urdf

@@ -20,7 +20,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from src.artifacts import SIDES
-from src.entry import StageError
+from src.errors import StageError
 from src.sim.urdf import BuildSettings, Gain, SideSpec
 
 REPO = Path(__file__).resolve().parents[2]

@@ -22,7 +22,8 @@ from pathlib import Path  # noqa: E402
 
 from omegaconf import DictConfig  # noqa: E402
 
-from src.entry import StageError, stage_main  # noqa: E402
+from src.entry import stage_main  # noqa: E402
+from src.errors import StageError  # noqa: E402
 
 log = logging.getLogger("hands")
 VERBS = ("build", "show", "add")

@@ -15,7 +15,8 @@ import os
 
 from omegaconf import DictConfig
 
-from src.entry import StageError, stage_main
+from src.entry import stage_main
+from src.errors import StageError
 
 log = logging.getLogger("prebuild")
 

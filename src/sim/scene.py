@@ -23,7 +23,7 @@ from typing import Any
 import mujoco
 from omegaconf import DictConfig, OmegaConf
 
-from src.entry import StageError
+from src.errors import StageError
 from src.sim.handmodel import HandModel, SideModel
 
 OBJECT = 1

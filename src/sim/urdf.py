@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from src.entry import StageError
+from src.errors import StageError
 from src.sim.fit import Primitive, fit_mesh, mat_to_quat, quat_to_mat
 
 log = logging.getLogger("hands")
