@@ -8,6 +8,7 @@ import pytest
 import torch
 
 from src import quat
+from src.data.demo import pose_parts
 from src.eval import metrics
 
 
@@ -57,10 +58,10 @@ def test_hand_computed_case():
 
 def test_top_part_rotates_about_minus_z():
     pts = torch.tensor([[[0.0, 0.0, 0.0]], [[1.0, 0.0, 0.0]]])
-    posed = metrics.pose_parts(torch.zeros(3), torch.tensor([1.0, 0, 0, 0]), torch.tensor(math.pi / 2), pts)
+    posed = pose_parts(torch.zeros(3), torch.tensor([1.0, 0, 0, 0]), torch.tensor(math.pi / 2), pts)
     torch.testing.assert_close(posed[1, 0], torch.tensor([0.0, -1.0, 0.0]), atol=1e-6, rtol=0)
     q = quat.about_axis(torch.tensor([0.0, 0.0, 1.0]), torch.tensor(math.pi / 2))  # base yaw +90
-    posed = metrics.pose_parts(torch.tensor([1.0, 2, 3]), q, torch.tensor(0.0), pts)
+    posed = pose_parts(torch.tensor([1.0, 2, 3]), q, torch.tensor(0.0), pts)
     torch.testing.assert_close(posed[1, 0], torch.tensor([1.0, 3.0, 3.0]), atol=1e-6, rtol=0)
 
 

@@ -7,7 +7,7 @@ import math
 import torch
 
 from src import quat
-from src.eval.metrics import HINGE_AXIS
+from src.data.demo import HINGE_AXIS
 from src.rl import observations as O
 
 

@@ -18,6 +18,7 @@ from omegaconf import DictConfig
 from src import artifacts
 from src.artifacts import SIDES, Artifact, Provenance
 from src.contact import approx as A
+from src.data.demo import pose_parts
 from src.errors import StageError
 from src.retarget.pipeline import _plain, artifact_path, clip_name, demo_path
 
@@ -25,9 +26,7 @@ log = logging.getLogger("contact")
 
 
 def posed_parts(demo: Artifact) -> np.ndarray:
-    """(T, N, P, 3) world surface points of both parts at every frame (src.eval.metrics.pose_parts)."""
-    from src.eval.metrics import pose_parts
-
+    """(T, N, P, 3) world surface points of both parts at every frame (src.data.demo.pose_parts)."""
     f = lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float64)  # noqa: E731
     pts = pose_parts(f(demo["obj_pos"]), f(demo["obj_quat"]), f(demo["obj_hinge"]), f(demo["part_points"]))
     return pts.numpy()

@@ -21,11 +21,13 @@ import os
 from pathlib import Path
 
 import numpy as np
+import torch
 
-from src import artifacts
+from src import artifacts, quat
 from src.data.rotations import hinge_quat, quat_mul, quat_to_mat
 
 PART_NAMES = ("bottom", "top")
+HINGE_AXIS = (0.0, 0.0, -1.0)  # canonical frame, ARCTIC convention
 # ARCTIC/MANO joint order (see the module docstring); the tip indices per finger.
 JOINT_NAMES = (
     "wrist",
@@ -89,3 +91,18 @@ def part_points_world(
     pos, quat = part_poses(obj_pos, obj_quat, obj_hinge)
     rot = quat_to_mat(quat)  # (T, 2, 3, 3)
     return np.einsum("tnij,npj->tnpi", rot, np.asarray(part_points, dtype=np.float64)) + pos[:, :, None, :]
+
+
+def pose_parts(
+    obj_pos: torch.Tensor, obj_quat: torch.Tensor, hinge: torch.Tensor, part_points: torch.Tensor
+) -> torch.Tensor:
+    """World positions of the part surface points.
+
+    obj_pos (..., 3), obj_quat (..., 4) wxyz, hinge (...,) rad, part_points (N=2, P, 3) canonical frame
+    -> (..., N, P, 3). Part 0 is the bottom (rigid with the base), part 1 the top (on the hinge).
+    """
+    axis = part_points.new_tensor(HINGE_AXIS)
+    q_top = quat.mul(obj_quat, quat.about_axis(axis, hinge))  # (..., 4)
+    q_parts = torch.stack((obj_quat, q_top), dim=-2)  # (..., N, 4)
+    pts = quat.rotate(q_parts[..., None, :], part_points)  # (..., N, P, 3)
+    return pts + obj_pos[..., None, None, :]

@@ -3,7 +3,8 @@ Evaluation Setup", which the reference implementation never shipped).
 
 Definition (one place, used by every method, the kinematic baseline included):
     parts:  the bottom part is posed by the object base pose (p, q); the top part by the base pose after a
-            rotation by the hinge angle about the canonical -z axis through the origin.
+            rotation by the hinge angle about the canonical -z axis through the origin (`pose_parts`,
+            src/data/demo.py, with the other object conventions).
     ADD_{t,n} = mean_p || T_achieved(t, n) v_p - T_demo(t, n) v_p ||   over the surface points v_p of part n
     ADD_t     = mean_n ADD_{t,n}                                         (average over parts, then AUC)
     success(tau) = fraction of the T frames with ADD_t <= tau,  tau in [0, tau_max], tau_max = 0.10 m
@@ -20,25 +21,9 @@ from __future__ import annotations
 
 import torch
 
-from src import quat
+from src.data.demo import pose_parts
 
-HINGE_AXIS = (0.0, 0.0, -1.0)  # canonical frame, ARCTIC convention
 TAU_MAX = 0.10  # m
-
-
-def pose_parts(
-    obj_pos: torch.Tensor, obj_quat: torch.Tensor, hinge: torch.Tensor, part_points: torch.Tensor
-) -> torch.Tensor:
-    """World positions of the part surface points.
-
-    obj_pos (..., 3), obj_quat (..., 4) wxyz, hinge (...,) rad, part_points (N=2, P, 3) canonical frame
-    -> (..., N, P, 3). Part 0 is the bottom (rigid with the base), part 1 the top (on the hinge).
-    """
-    axis = part_points.new_tensor(HINGE_AXIS)
-    q_top = quat.mul(obj_quat, quat.about_axis(axis, hinge))  # (..., 4)
-    q_parts = torch.stack((obj_quat, q_top), dim=-2)  # (..., N, 4)
-    pts = quat.rotate(q_parts[..., None, :], part_points)  # (..., N, P, 3)
-    return pts + obj_pos[..., None, None, :]
 
 
 def add_per_part(achieved: torch.Tensor, target: torch.Tensor, part_points: torch.Tensor) -> torch.Tensor:

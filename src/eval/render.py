@@ -37,9 +37,9 @@ import torch  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
 from src import quat  # noqa: E402
+from src.data.demo import HINGE_AXIS  # noqa: E402
 from src.entry import stage_main  # noqa: E402
 from src.errors import StageError  # noqa: E402
-from src.eval.metrics import HINGE_AXIS  # noqa: E402
 
 log = logging.getLogger("render")
 GHOST_RGBA = (0.2, 0.9, 0.3, 0.35)

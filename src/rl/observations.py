@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import torch
 
 from src import quat
-from src.eval.metrics import HINGE_AXIS
+from src.data.demo import HINGE_AXIS
 
 
 @dataclass(frozen=True)
