@@ -21,7 +21,7 @@ from data_fixtures import (
 
 from src.data.demo import load_demo, object_xml, part_poses
 from src.data.mano import load_mano_model, mano_forward
-from src.data.prepare import prepare_demo
+from src.data.pipeline import prepare_demo
 
 
 def rot_z(a: float) -> np.ndarray:

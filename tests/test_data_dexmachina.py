@@ -8,7 +8,7 @@ import numpy as np
 from data_fixtures import T, boxy_joints, boxy_state, make_dexmachina
 
 from src.data.demo import load_demo, object_xml
-from src.data.prepare import prepare_demo
+from src.data.pipeline import prepare_demo
 from src.data.rotations import aa_to_quat
 
 

@@ -7,7 +7,7 @@ import pytest
 from conftest import run_module
 from data_fixtures import T, make_arctic_raw, processed_dict, write_arctic_template, write_object_npy, write_processed
 
-from src.data.prepare import prepare_demo
+from src.data.pipeline import prepare_demo
 from src.errors import StageError
 
 

@@ -14,7 +14,7 @@ from scipy.spatial import ConvexHull, cKDTree
 
 from src.data.demo import load_demo, object_xml, part_poses
 from src.data.meshes import read_obj
-from src.data.prepare import prepare_demo
+from src.data.pipeline import prepare_demo
 from src.data.rotations import hinge_quat, quat_mul, quat_to_mat
 from src.data.show import show_demo
 from src.data.synthetic.hand import MIRROR

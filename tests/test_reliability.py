@@ -231,7 +231,7 @@ def test_whole_config_flag_is_not_taken_for_a_positional_argument():
 def test_emptied_object_hull_is_reported_and_rebuilt(compose, outputs, tmp_path, caplog):
     import shutil
 
-    from src.data.prepare import prepare_demo
+    from src.data.pipeline import prepare_demo
 
     cache = tmp_path / "cache"
     shutil.copytree(outputs / "cache", cache)
@@ -272,7 +272,7 @@ def test_corrupt_coacd_cache_entry_is_reported_and_recomputed(tmp_path, caplog):
 
 
 def test_data_root_is_said_to_be_ignored_for_synthetic_clips(compose, caplog, tmp_path):
-    from src.data.prepare import clip_of, resolve_format
+    from src.data.pipeline import clip_of, resolve_format
 
     cfg = compose("clip=lidbox-0-100", f"data.root={tmp_path}")
     with caplog.at_level(logging.WARNING, logger="data.prepare"):

@@ -25,7 +25,7 @@ def demos(tmp_path_factory):
     """The two synthetic clips' demo artifacts, prepared once (a few seconds each)."""
     from hydra import compose, initialize_config_dir
 
-    from src.data.prepare import prepare_demo
+    from src.data.pipeline import prepare_demo
     from src.entry import CONF_DIR
 
     cache = tmp_path_factory.mktemp("cache")

@@ -20,7 +20,7 @@ from omegaconf import DictConfig  # noqa: E402
 
 from src.artifacts import Artifact  # noqa: E402
 from src.data.demo import FINGER_CHAINS, load_demo, part_points_world  # noqa: E402
-from src.data.prepare import clip_of, prepare_demo  # noqa: E402
+from src.data.pipeline import clip_of, prepare_demo  # noqa: E402
 from src.entry import stage_main  # noqa: E402
 
 PART_COLOURS = ("#e08a2e", "#3a78c2")

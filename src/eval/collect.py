@@ -94,7 +94,7 @@ class Floors:
     def of(self, run_cfg: DictConfig, art: artifacts.Artifact, where: str) -> float:
         import torch
 
-        from src.data.prepare import prepare_demo
+        from src.data.pipeline import prepare_demo
         from src.eval.metrics import static_floor
 
         cfg = self.base.copy()

@@ -120,7 +120,7 @@ def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray
         obs = env.observe()
     from src import artifacts
     from src.data.demo import object_xml
-    from src.data.prepare import prepare_demo  # the object model the environment was built with
+    from src.data.pipeline import prepare_demo  # the object model the environment was built with
 
     demo = artifacts.load(prepare_demo(cfg), "demo")
     return np.stack(qpos), env.task.obj.cpu().numpy(), object_xml(demo)

@@ -21,7 +21,8 @@ from omegaconf import DictConfig, OmegaConf
 from src import artifacts
 from src.artifacts import SIDES, Artifact, Provenance
 from src.data.demo import object_xml as demo_object_xml
-from src.errors import NotBuiltError, StageError
+from src.data.pipeline import prepare_demo
+from src.errors import StageError
 from src.retarget import replay as R
 from src.retarget.kinematic import RetargetSettings, SideProblem, retarget_side, tip_error_table
 from src.sim.backends import resolve_backend
@@ -64,10 +65,6 @@ def demo_path(cfg: DictConfig) -> Path:
         if not p.is_file():
             raise StageError(f"retarget.demo: no such file {p}")
         return p
-    try:
-        from src.data.prepare import prepare_demo
-    except ImportError:
-        raise NotBuiltError("the data stage (src.data.prepare.prepare_demo) is not built yet") from None
     return prepare_demo(cfg)
 
 

@@ -14,7 +14,7 @@ from src import artifacts
 from src.artifacts import SIDES, Artifact
 from src.contact import ensure_contacts
 from src.data.demo import object_xml
-from src.data.prepare import prepare_demo
+from src.data.pipeline import prepare_demo
 from src.retarget import ensure_retarget
 from src.rl import observations as O
 from src.rl.actions import ActionMap

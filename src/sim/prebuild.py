@@ -29,7 +29,7 @@ def main(cfg: DictConfig) -> str:
     import warp as wp
 
     from src import artifacts
-    from src.data.prepare import prepare_demo
+    from src.data.pipeline import prepare_demo
     from src.rl.setup import scene_model, warp_sizes
     from src.sim.backends.warp import default_njmax
     from src.sim.backends.warp_compile import FORMATS, CudaTarget, prebuild
