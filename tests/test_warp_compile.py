@@ -83,8 +83,8 @@ def test_compile_workers_option():
 # The same scene, its CUDA kernels compiled on this machine (no GPU) for an H100/H200-class card.
 PREBUILD_CHILD = """
 import json, os, sys, mujoco, warp as wp
-from src.sim.backends.warp import WarpBackend
-from src.sim.backends.warp_compile import CudaTarget, discover, missing, prebuild
+from src.sim.backends.warp import WarpBackend, prebuild
+from src.sim.backends.warp_compile import CudaTarget, discover, missing
 
 model = mujoco.MjModel.from_xml_string(sys.argv[1])
 target = CudaTarget(arch=90, sm_count=132)

@@ -31,8 +31,8 @@ def main(cfg: DictConfig) -> str:
     from src import artifacts
     from src.data.pipeline import prepare_demo
     from src.rl.setup import scene_model, warp_sizes
-    from src.sim.backends.warp import default_njmax
-    from src.sim.backends.warp_compile import FORMATS, CudaTarget, prebuild
+    from src.sim.backends.warp import FORMATS, default_njmax, prebuild
+    from src.sim.backends.warp_compile import CudaTarget
     from src.sim.handmodel import load_hand
 
     try:

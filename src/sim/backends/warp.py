@@ -9,6 +9,11 @@ are only written in place after it (rebinding a field after capture would be sil
 
 from __future__ import annotations
 
+import logging
+import os
+import time
+from concurrent.futures import ThreadPoolExecutor
+
 import mujoco
 import numpy as np
 import torch
@@ -18,8 +23,17 @@ wp.config.quiet = True  # no per-module load messages on stdout (set before warp
 
 import mujoco_warp as mjw  # noqa: E402
 
+from src.progress import Progress  # noqa: E402
 from src.sim.backends.base import SimBackend  # noqa: E402
-from src.sim.backends.warp_compile import precompile, resolve_workers  # noqa: E402
+from src.sim.backends.warp_compile import (  # noqa: E402
+    CudaTarget,
+    Variant,
+    discover,
+    precompile,
+    resolve_workers,
+)
+
+FORMATS = ("cubin", "ptx")  # what `prebuild` writes for a CUDA card
 
 # overflows after which a world's physics is wrong (contacts or constraint rows were dropped)
 BUFFER_OVERFLOWS = int(
@@ -186,3 +200,50 @@ class WarpBackend(SimBackend):
         if overflow is not None:  # dropped contacts or constraints; solver iteration limits are no failure
             bad |= (wp.to_torch(overflow).reshape(self.num_worlds) & BUFFER_OVERFLOWS) != 0
         return bad
+
+
+def prebuild(
+    model: mujoco.MjModel, sizes: dict[str, int], target: CudaTarget, fmt: str = "cubin", threads: int = 1
+) -> dict[str, float]:
+    """Compile the CUDA kernels a scene of `model` would load on a `target` card into Warp's kernel cache,
+    on this machine's CPU (no GPU needed). `sizes`: substeps, nconmax, njmax as the run will use them (the
+    kernels do not depend on the number of worlds). `fmt`: cubin or ptx, whichever Warp on the GPU machine
+    loads (cubin when its driver is older than Warp's toolkit). Returns counts and seconds."""
+    if fmt not in FORMATS:
+        raise ValueError(f"prebuild format is {fmt!r}; expected one of {', '.join(FORMATS)}")
+    t0 = time.perf_counter()
+    backend = WarpBackend.__new__(WarpBackend)
+    fns = backend.setup(model, **(sizes | {"num_worlds": 1}), device="cpu")
+    variants = discover(fns, backend._wdev, target)
+    use_ptx = fmt == "ptx"
+
+    def compile_one(variant: Variant) -> bool:
+        module, bd = variant
+        module.get_module_hash(bd)  # resolves this variant's options, as Module.load does
+        options = module.resolved_options[bd]
+        return module._compile(None, output_arch=target.arch, use_ptx=use_ptx, options=options)
+
+    progress = Progress(f"prebuild sm_{target.arch}", len(variants), unit="module")
+    progress.update(0)
+    compiled = 0
+    with ThreadPoolExecutor(max(1, threads)) as pool:  # NVRTC runs outside Warp's codegen lock
+        for i, ok in enumerate(pool.map(compile_one, variants)):
+            compiled += ok
+            progress.update(i + 1)
+    cache = wp.config.kernel_cache_dir
+    present = sum(
+        os.path.exists(
+            os.path.join(
+                cache,
+                m.get_module_identifier(bd),
+                m._get_compile_output_name(None, target.arch, use_ptx=use_ptx, block_dim=bd),
+            )
+        )
+        for m, bd in variants
+    )
+    stats = {"variants": float(len(variants)), "compiled": float(compiled), "present": float(present)}
+    stats["seconds"] = time.perf_counter() - t0
+    logging.getLogger("warp_compile").info(
+        "prebuild sm_%d %s: %d variants, %d compiled, %d in the cache, %.1f s", target.arch, fmt, *stats.values()
+    )
+    return stats

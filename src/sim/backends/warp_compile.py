@@ -13,7 +13,8 @@ only the time does.
 of a given architecture, and compiles those variants into the kernel cache with Warp's bundled NVRTC: a
 cache built here can travel to a fresh GPU machine, which then loads instead of compiling.
 
-Worker entry: `python -m src.sim.backends.warp_compile <job.npz> <rank> <nranks>` (started by `precompile`).
+Workers: `python -m src.sim.backends.warp_worker <job.npz> <rank> <nranks>` (started by `fill_cache`). What needs
+the backend itself is there and in src/sim/backends/warp.py (`prebuild`), so neither module imports the other back.
 """
 
 from __future__ import annotations
@@ -27,7 +28,6 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import mujoco
@@ -40,7 +40,6 @@ log = logging.getLogger("warp_compile")
 
 REPO = Path(__file__).resolve().parents[3]  # workers run `python -m src...` from here
 Variant = tuple[object, int]  # (warp Module, block_dim): Warp compiles one binary per pair
-FORMATS = ("cubin", "ptx")  # what `prebuild` writes for a CUDA card
 
 
 @dataclasses.dataclass(frozen=True)
@@ -194,7 +193,7 @@ def fill_cache(
         job = os.path.join(tmp, "job.npz")
         cache = wp.config.kernel_cache_dir or ""
         np.savez(job, mjb=mjb, device=str(device), cache=cache, todo=np.asarray(todo, np.int64), **sizes)
-        cmd = [sys.executable, "-m", "src.sim.backends.warp_compile", job]
+        cmd = [sys.executable, "-m", "src.sim.backends.warp_worker", job]
         procs = [subprocess.Popen([*cmd, str(r), str(n)], cwd=REPO) for r in range(n)]
         deadline, failed = time.monotonic() + timeout_s, 0
         try:
@@ -241,73 +240,3 @@ def precompile(
         *stats.values(),
     )
     return stats
-
-
-def prebuild(
-    model: mujoco.MjModel, sizes: dict[str, int], target: CudaTarget, fmt: str = "cubin", threads: int = 1
-) -> dict[str, float]:
-    """Compile the CUDA kernels a scene of `model` would load on a `target` card into Warp's kernel cache,
-    on this machine's CPU (no GPU needed). `sizes`: substeps, nconmax, njmax as the run will use them (the
-    kernels do not depend on the number of worlds). `fmt`: cubin or ptx, whichever Warp on the GPU machine
-    loads (cubin when its driver is older than Warp's toolkit). Returns counts and seconds."""
-    from src.sim.backends.warp import WarpBackend
-
-    if fmt not in FORMATS:
-        raise ValueError(f"prebuild format is {fmt!r}; expected one of {', '.join(FORMATS)}")
-    t0 = time.perf_counter()
-    backend = WarpBackend.__new__(WarpBackend)
-    fns = backend.setup(model, **(sizes | {"num_worlds": 1}), device="cpu")
-    variants = discover(fns, backend._wdev, target)
-    use_ptx = fmt == "ptx"
-
-    def compile_one(variant: Variant) -> bool:
-        module, bd = variant
-        module.get_module_hash(bd)  # resolves this variant's options, as Module.load does
-        options = module.resolved_options[bd]
-        return module._compile(None, output_arch=target.arch, use_ptx=use_ptx, options=options)
-
-    progress = Progress(f"prebuild sm_{target.arch}", len(variants), unit="module")
-    progress.update(0)
-    compiled = 0
-    with ThreadPoolExecutor(max(1, threads)) as pool:  # NVRTC runs outside Warp's codegen lock
-        for i, ok in enumerate(pool.map(compile_one, variants)):
-            compiled += ok
-            progress.update(i + 1)
-    cache = wp.config.kernel_cache_dir
-    present = sum(
-        os.path.exists(
-            os.path.join(
-                cache,
-                m.get_module_identifier(bd),
-                m._get_compile_output_name(None, target.arch, use_ptx=use_ptx, block_dim=bd),
-            )
-        )
-        for m, bd in variants
-    )
-    stats = {"variants": float(len(variants)), "compiled": float(compiled), "present": float(present)}
-    stats["seconds"] = time.perf_counter() - t0
-    log.info("prebuild sm_%d %s: %d variants, %d compiled, %d in the cache, %.1f s", target.arch, fmt, *stats.values())
-    return stats
-
-
-def _worker(job_path: str, rank: int, nranks: int) -> None:
-    """Rebuild the scene from the job file and compile every nranks-th variant of its list, from rank."""
-    from src.sim.backends.warp import WarpBackend
-
-    job = np.load(job_path)
-    cache = str(job["cache"])  # the parent's resolved cache: <base>/<warp version>; init appends the version
-    if cache:
-        wp.config.kernel_cache_dir = os.path.dirname(cache) if os.path.basename(cache) == wp.config.version else cache
-    model = mujoco.MjModel.from_binary_path(str(job["mjb"]))
-    backend = WarpBackend.__new__(WarpBackend)
-    sizes = {k: int(job[k]) for k in ("num_worlds", "substeps", "nconmax", "njmax")}
-    fns = backend.setup(model, device=str(job["device"]), **sizes)
-    variants = discover(fns, backend._wdev)
-    for i in job["todo"][rank::nranks]:
-        module, bd = variants[int(i)]
-        module.load(backend._wdev, bd)
-
-
-if __name__ == "__main__":
-    wp.config.quiet = True
-    _worker(sys.argv[1], int(sys.argv[2]), int(sys.argv[3]))
