@@ -169,7 +169,7 @@ def test_fk_matches_urdf(name, monkeypatch):
     import pytorch_kinematics as pk
     import torch
 
-    from src.sim.build import urdf_path
+    from src.sim.assets.build import urdf_path
 
     logging.getLogger("pytorch_kinematics").setLevel(logging.ERROR)
     cfg = hand_cfg(name)
@@ -200,7 +200,7 @@ def test_fk_matches_urdf(name, monkeypatch):
 def test_committed_mjcf_is_what_the_converter_makes(tmp_path, monkeypatch):
     """Rebuilding a hand from its URDF reproduces the committed file byte for byte; for every hand the
     header's URDF hash is the current source's."""
-    from src.sim.build import build_side, load_robot
+    from src.sim.assets.build import build_side, load_robot
 
     monkeypatch.setenv("DEXMACHINA_HANDS_SRC", str(hands_src()))
     cfg = hand_cfg("allegro")
@@ -225,7 +225,7 @@ def test_show_prints_numbers_and_writes_png(tmp_path):
 
 
 def test_show_falls_back_to_matplotlib_without_opengl(tmp_path, monkeypatch):
-    from src.sim import show
+    from src.sim.assets import show
 
     def no_gl(*a, **k):
         raise RuntimeError("no OpenGL here")

@@ -23,6 +23,7 @@ from src.errors import StageError
 from src.retarget import replay as R
 from src.retarget.kinematic import TIP_NAMES, RetargetSettings, SideProblem, retarget_side
 from src.retarget.pipeline import _plain, demo_path, object_xml, resolve_device, torch_threads
+from src.sim.assets.build import urdf_path
 from src.sim.backends import resolve_backend
 from src.sim.handmodel import HandModel, load_hand
 from src.sim.layout import object_states
@@ -94,9 +95,7 @@ def run_ours(hand: HandModel, demo, settings: RetargetSettings, device, threads:
 
 
 def _dex_config(hand_cfg, side) -> dict:
-    from src.sim.build import urdf_path  # hand.source.root, or DEXMACHINA_HANDS_SRC as the hand builder reads it
-
-    urdf = urdf_path(hand_cfg, side.side)
+    urdf = urdf_path(hand_cfg, side.side)  # hand.source.root, or DEXMACHINA_HANDS_SRC as the hand builder reads it
     if not urdf.is_file():
         raise StageError(f"{urdf}: URDF not found; dex-retargeting needs the vendor files (set DEXMACHINA_HANDS_SRC)")
     n = len(side.retarget.target_links)

@@ -21,7 +21,6 @@ from omegaconf import DictConfig, OmegaConf
 
 from src.artifacts import SIDES
 from src.errors import StageError
-from src.sim.urdf import BuildSettings, Gain, SideSpec
 
 REPO = Path(__file__).resolve().parents[2]
 GROUPS = ("finger", "wrist_rot", "wrist_trans")
@@ -140,6 +139,15 @@ class SideModel:
         return out
 
 
+@dataclass(frozen=True)
+class Gain:
+    """A position servo's gains: kp, kv and the force (torque) limit."""
+
+    kp: float
+    kv: float
+    force: float
+
+
 @dataclass(frozen=True, eq=False)
 class HandModel:
     """A left and a right hand with their gains and retargeting settings."""
@@ -185,37 +193,6 @@ def mimic_of(side_cfg: Mapping) -> dict[str, tuple[str, float, float]]:
         parent, mult, *rest = v
         out[str(child)] = (str(parent), float(mult), float(rest[0]) if rest else 0.0)
     return out
-
-
-def side_spec(hand_cfg: Mapping, side: str) -> SideSpec:
-    """What the URDF converter needs to know about one side."""
-    hand_cfg = _plain(hand_cfg)
-    s = hand_cfg[side]
-    return SideSpec(
-        side=side,
-        model_name=f"{hand_cfg['name']}_{side}",
-        wrist_link=s["wrist_link"],
-        wrist_trans=tuple(s["wrist_trans"]),
-        wrist_rot=tuple(s["wrist_rot"]),
-        mimic=mimic_of(s),
-        keypoint_links=tuple(s["keypoint_links"]),
-        tip_links=tuple(s["tip_links"]),
-        collision_links=tuple(s["collision_links"]),
-        gains=gains_of(hand_cfg),
-    )
-
-
-def build_settings(hand_cfg: Mapping) -> BuildSettings:
-    """The converter's defaults with the hand's `build:` overrides."""
-    overrides = dict(_plain(hand_cfg).get("build") or {})
-    known = set(BuildSettings.__dataclass_fields__)
-    unknown = sorted(set(overrides) - known)
-    if unknown:
-        raise StageError(f"conf/hand/{hand_cfg['name']}.yaml: unknown build setting '{unknown[0]}'")
-    for k, v in overrides.items():
-        if isinstance(v, list):
-            overrides[k] = tuple(v)
-    return BuildSettings(**overrides)
 
 
 def resolve(path: str | Path, root: Path = REPO) -> Path:

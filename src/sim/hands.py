@@ -24,6 +24,10 @@ from omegaconf import DictConfig  # noqa: E402
 
 from src.entry import stage_main  # noqa: E402
 from src.errors import StageError  # noqa: E402
+from src.sim.assets.addhand import add_hand  # noqa: E402
+from src.sim.assets.build import build_hand  # noqa: E402
+from src.sim.assets.show import show_hand  # noqa: E402
+from src.sim.handmodel import load_hand  # noqa: E402
 
 log = logging.getLogger("hands")
 VERBS = ("build", "show", "add")
@@ -31,16 +35,11 @@ ADD_KEYS = ("name", "left_urdf", "right_urdf", "out_root", "src_root")
 
 
 def _build(cfg: DictConfig) -> Path:
-    from src.sim.build import build_hand
-
     paths = build_hand(cfg.hand)
     return paths[0].parent
 
 
 def _show(cfg: DictConfig) -> Path:
-    from src.sim.handmodel import load_hand
-    from src.sim.show import show_hand
-
     hand = load_hand(cfg.hand)
     out = Path(cfg.paths.outputs) / "figures" / f"hand-{hand.name}.png"
     lines, png = show_hand(hand, out)
@@ -50,8 +49,6 @@ def _show(cfg: DictConfig) -> Path:
 
 
 def _add(cfg: DictConfig) -> Path:
-    from src.sim.addhand import add_hand
-
     args = cfg.get("add") or {}
     for key in ("name", "left_urdf", "right_urdf"):
         if not args.get(key):

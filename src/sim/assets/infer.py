@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from src.sim.urdf import Pose, UrdfJoint, UrdfLink, UrdfRobot, compose
+from src.sim.assets.urdf import Pose, UrdfJoint, UrdfLink, UrdfRobot, compose
 
 # Human (MANO, ARCTIC order) fingertip joint index per finger; the wrist is joint 0.
 MANO_TIP = {"thumb": 16, "index": 17, "middle": 18, "ring": 19, "pinky": 20}

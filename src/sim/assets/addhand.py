@@ -14,8 +14,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from src.errors import StageError
-from src.sim import infer
-from src.sim.urdf import UrdfRobot, parse_urdf
+from src.sim.assets import infer
+from src.sim.assets.build import build_hand
+from src.sim.assets.urdf import UrdfRobot, parse_urdf
 
 log = logging.getLogger("hands")
 
@@ -189,8 +190,6 @@ def add_hand(name: str, left_urdf: Path, right_urdf: Path, out_root: Path) -> tu
     """Write conf/hand/<name>.yaml and assets/hands/<name>/*.xml under `out_root`; return the yaml path and
     what the user must confirm."""
     from omegaconf import OmegaConf
-
-    from src.sim.build import build_hand
 
     if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
         raise StageError(f"hand name '{name}' must be lower case letters, digits and '_' (a config file name)")

@@ -4,7 +4,7 @@ A hand URDF (six wrist joints x, y, z, roll, pitch, yaw already added, or added 
 one MJCF model: every URDF link a body (names kept), joints with their URDF names, axes and limits, inertials
 from the URDF with minimums, one position actuator per independent joint, mimic joints as equality
 couplings, a site per keypoint/tip link, `wrist_site` at the hand base, `<link>_centre` per collision link,
-and collision geometry as fitted primitives (src/sim/fit.py). The result compiles without any mesh file.
+and collision geometry as fitted primitives (src/sim/assets/fit.py). The result compiles without any mesh file.
 
 Conventions: URDF joint origins are the child link frames; a URDF joint axis is expressed in that frame,
 which is also the MJCF body frame, so axes copy over unchanged. `rpy` is roll about x, then pitch about y,
@@ -23,7 +23,8 @@ import numpy as np
 import trimesh
 
 from src.errors import StageError
-from src.sim.fit import Primitive, fit_mesh, mat_to_quat, quat_to_mat
+from src.sim.assets.fit import Primitive, fit_mesh, mat_to_quat, quat_to_mat
+from src.sim.handmodel import Gain
 
 log = logging.getLogger("hands")
 
@@ -307,13 +308,6 @@ def link_primitives(link: UrdfLink) -> tuple[list[Primitive], np.ndarray]:
 
 
 # ------------------------------------------------------------------------------------------------ conversion
-
-
-@dataclass(frozen=True)
-class Gain:
-    kp: float
-    kv: float
-    force: float
 
 
 @dataclass(frozen=True)
