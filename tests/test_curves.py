@@ -8,7 +8,7 @@ from pathlib import Path
 
 from conftest import run_module
 
-from src.eval.curves import time_to_solve
+from src.eval.sweep import time_to_solve
 from src.rl.logger import COLUMNS
 
 

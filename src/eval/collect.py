@@ -29,6 +29,7 @@ from src.artifacts import ArtifactError, atomic_file
 from src.entry import stage_main
 from src.errors import StageError
 from src.eval import summary
+from src.eval.sweep import read_log
 
 log = logging.getLogger("collect")
 RUN_KEYS = ("method.name", "hand.name", "clip.name", "seed")
@@ -57,12 +58,6 @@ def run_name(cfg: DictConfig) -> str:
     """`<method>-<hand>-<clip>-seed<seed><tag>`, the folder a run gets in a results folder."""
     tag = cfg.get("run", {}).get("tag") or ""
     return f"{cfg.method.name}-{cfg.hand.name}-{cfg.clip.name}-seed{cfg.seed}{tag}"
-
-
-def read_log(path: Path) -> list[list[str]]:
-    """Header and rows of a log.csv or log.csv.gz."""
-    with gzip.open(path, "rt", newline="") if path.suffix == ".gz" else path.open(newline="") as f:
-        return list(csv.reader(f))
 
 
 def thin(table: list[list[str]], max_rows: int) -> list[list[str]]:

@@ -20,6 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 from src.artifacts import write_text_atomic
 from src.entry import stage_main
 from src.errors import StageError
+from src.eval.sweep import minutes, time_to_solve
 
 
 def load_runs(root: Path) -> dict[str, list[dict]]:
@@ -39,29 +40,6 @@ def load_runs(root: Path) -> dict[str, list[dict]]:
         if rows:
             runs[label] = rows
     return runs
-
-
-def minutes(row: dict, startup_s: float = 0.0) -> float:
-    """Wall minutes of a log row since the training command started (older logs: since training started),
-    plus `startup_s` seconds of shared one-off cost."""
-    return (float(row.get("total_s") or row["wall_s"]) + startup_s) / 60
-
-
-def time_to_solve(
-    rows: list[dict], marks: tuple[float, ...], bar: float, startup_s: float = 0.0
-) -> tuple[list[str], float | None]:
-    """-> per mark (min) the last ADD-AUC evaluated by then, or why there is none; and the first minute
-    with ADD-AUC >= bar (None if never)."""
-    evals = [(minutes(r, startup_s), float(r["add_auc"])) for r in rows if r.get("add_auc")]
-    end = minutes(rows[-1], startup_s)
-    cells = []
-    for m in marks:
-        done = [v for t, v in evals if t <= m]
-        if not done:
-            cells.append("no evaluation yet")
-        else:  # a run that ended before the mark keeps its last value, and says when it ended
-            cells.append(f"{done[-1]:.3f}" + (f" (ended at {end:.1f} min)" if m > end + 1e-9 else ""))
-    return cells, next((t for t, v in evals if v >= bar), None)
 
 
 def solve_table(runs: dict[str, list[dict]], marks: tuple[float, ...], bar: float, startup_s: float = 0.0) -> str:

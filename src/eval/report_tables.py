@@ -17,15 +17,15 @@ from pathlib import Path
 import yaml
 
 from src.errors import StageError
-from src.eval import curves, heatmap, summary
-from src.eval.collect import read_log
+from src.eval import summary, sweep
 from src.eval.results_index import Folder, Index, Table
+from src.eval.sweep import read_log
 
 RESULT = re.compile(r"physics_steps_per_s=(\S+) env_steps_per_s=(\S+) num_envs=(\d+)")
 PART = re.compile(r"^\s+(\S.*?)\s+([\d.]+) ms/step\s+([\d.]+) %$")
 STARTUP = re.compile(r":\s*([\d.]+) s\s*$")
 LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # the C loader where PyYAML has it: configs are long
-PREFERENCE = heatmap.PREFERENCE  # which eval of a run counts, as in the heatmap
+PREFERENCE = sweep.PREFERENCE  # which eval of a run counts, as in the heatmap
 
 
 @dataclass
@@ -193,7 +193,7 @@ def runs_grid(index: Index, table: Table) -> Grid:
         if s is not None:
             evaluated = f"{s['add_auc']:.3f} ({s['checkpoint']}, {s['episodes']} episodes)"
         if rows:
-            cells, solved = curves.time_to_solve(rows, tuple(index.solve_marks), index.solve_bar, startup_s(index, f))
+            cells, solved = sweep.time_to_solve(rows, tuple(index.solve_marks), index.solve_bar, startup_s(index, f))
             evals = [float(r["add_auc"]) for r in rows if r.get("add_auc")]
             speed = rate(statistics.median(float(r["env_steps_per_s"]) for r in rows))
             reached = "not reached" if solved is None else f"{solved:.1f}"
@@ -218,8 +218,8 @@ def runs_grid(index: Index, table: Table) -> Grid:
 
 def records(index: Index, folders: list[str]) -> list[dict]:
     """The heatmap's records (one preferred eval per run) of every run below `folders`, once per seed."""
-    found = [r for rel in sorted(folders) for r in heatmap.collect(index.root / rel)]
-    return heatmap.once_per_seed(found)
+    found = [r for rel in sorted(folders) for r in sweep.collect(index.root / rel)]
+    return sweep.once_per_seed(found)
 
 
 def seed_list(seeds: list[int]) -> str:
@@ -241,7 +241,7 @@ def grid_grid(index: Index, table: Table) -> Grid:
     recs = records(index, table.folders)
     if not recs:
         raise StageError(f"{index.path}: table {table.id}: no eval summaries below {', '.join(table.folders)}")
-    methods, hands, clips, cells = heatmap.summarise(recs)
+    methods, hands, clips, cells = sweep.summarise(recs)
     by_cell: dict[tuple, list[dict]] = defaultdict(list)
     for r in recs:
         by_cell[(r["method"], r["hand"], r["clip"])].append(r)
