@@ -31,8 +31,10 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from src.artifacts import ArtifactError
+from src.config_checks import ConfigValueError, check
 from src.data.clips import parse_clip
 from src.errors import StageError
+from src.rundir import name_run
 from src.settings import SettingsError
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
@@ -72,8 +74,6 @@ def compose(overrides: list[str]) -> DictConfig:
     """conf/config.yaml with `overrides` through Hydra's compose API, the run named as `stage_main` names it."""
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
-
-    from src.rundir import name_run
 
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = hydra_compose(config_name="config", overrides=list(overrides))
@@ -347,9 +347,6 @@ def _hydra_raises() -> Iterator[None]:
 
 def _prepare(cfg: DictConfig) -> None:
     """Name the run after the command's overrides, then check config values (src/config_checks.py)."""
-    from src.config_checks import ConfigValueError, check
-    from src.rundir import name_run
-
     name_run(cfg, list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else [])
     try:
         check(cfg)

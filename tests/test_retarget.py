@@ -198,8 +198,8 @@ def synthetic_cfg(tmp_path_factory):
 @pytest.mark.parametrize("name", HANDS)
 def test_stage_on_synthetic_clip(name, synthetic_cfg):
     from src.artifacts import load
-    from src.contact import ensure_contacts
-    from src.retarget import ensure_retarget
+    from src.contact.pipeline import ensure_contacts
+    from src.retarget.pipeline import ensure_retarget
 
     cfg = synthetic_cfg(name)
     ret = load(ensure_retarget(cfg), "retarget")

@@ -4,13 +4,12 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from src.contact.pipeline import ensure_contacts
 from src.entry import stage_main
 
 
 @stage_main("contact", "approximate demonstrated contacts and assign them to robot collision links")
 def main(cfg: DictConfig) -> Path:
-    from src.contact.pipeline import ensure_contacts
-
     return ensure_contacts(cfg)
 
 

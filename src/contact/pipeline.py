@@ -20,7 +20,7 @@ from src.artifacts import SIDES, Artifact, Provenance
 from src.contact import approx as A
 from src.data.demo import pose_parts
 from src.errors import StageError
-from src.retarget.pipeline import _plain, artifact_path, clip_name, demo_path
+from src.retarget.pipeline import _plain, artifact_path, clip_name, demo_path, ensure_retarget
 
 log = logging.getLogger("contact")
 
@@ -71,8 +71,6 @@ def build(cfg: DictConfig, demo: Artifact, retarget: Artifact) -> tuple[dict[str
 
 def ensure_contacts(cfg: DictConfig) -> Path:
     """The path of a current `contacts` artifact for (cfg.hand, cfg.clip), built (with its inputs) if needed."""
-    from src.retarget.pipeline import ensure_retarget
-
     retarget = artifacts.load(ensure_retarget(cfg), "retarget")
     demo = artifacts.load(demo_path(cfg), "demo")
     prov = Provenance("contact", {"contact": _plain(cfg.contact)}, {"demo": demo.key, "retarget": retarget.key})

@@ -7,7 +7,10 @@ and nowhere else. All functions take and return numpy arrays with any leading ba
 from __future__ import annotations
 
 import numpy as np
+import torch
 from scipy.spatial.transform import Rotation, Slerp
+
+from src import quat
 
 
 def _xyzw(q: np.ndarray) -> np.ndarray:
@@ -64,10 +67,6 @@ def mat_to_aa(m: np.ndarray) -> np.ndarray:
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product a * b of wxyz quaternions (rotation b first, then a); the sign is kept."""
-    import torch
-
-    from src import quat
-
     t = lambda x: torch.as_tensor(np.asarray(x, dtype=np.float64))  # noqa: E731
     return quat.mul(*torch.broadcast_tensors(t(a), t(b))).numpy()
 

@@ -21,14 +21,17 @@ import math
 from pathlib import Path
 
 import numpy as np
+import torch
 import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from src import artifacts
 from src.artifacts import ArtifactError, atomic_file
+from src.data.pipeline import prepare_demo
 from src.entry import stage_main
 from src.errors import StageError
 from src.eval import summary
+from src.eval.metrics import static_floor
 from src.eval.sweep import read_log
 
 log = logging.getLogger("collect")
@@ -87,11 +90,6 @@ class Floors:
         self.known: dict[str, float] = {}
 
     def of(self, run_cfg: DictConfig, art: artifacts.Artifact, where: str) -> float:
-        import torch
-
-        from src.data.pipeline import prepare_demo
-        from src.eval.metrics import static_floor
-
         cfg = self.base.copy()
         cfg.clip = run_cfg.clip
         cfg.data = OmegaConf.merge(cfg.data, run_cfg.data)

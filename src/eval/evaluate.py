@@ -20,17 +20,19 @@ from src import artifacts
 from src.artifacts import Provenance
 from src.entry import stage_main
 from src.errors import StageError
+from src.eval import summary
+from src.eval.metrics import static_floor
+from src.eval.rollout import rollout, score
 from src.progress import Progress
+from src.rl import checkpoint as ckpt
+from src.rl.ppo import PPO
+from src.rl.setup import make_env, ppo_config
 
 log = logging.getLogger("evaluate")
 
 
 def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.device):
     """The deterministic policy of a checkpoint: obs (E, O) -> action (E, A)."""
-    from src.rl import checkpoint as ckpt
-    from src.rl.ppo import PPO
-    from src.rl.setup import ppo_config
-
     state = ckpt.load(checkpoint, device)
     ppo = PPO(state["obs_dim"], state["act_dim"], num_envs, ppo_config(cfg.rl), device)
     ppo.load_state_dict(state["ppo"])
@@ -39,11 +41,6 @@ def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.
 
 def evaluate_run(cfg: DictConfig, run_dir: Path, checkpoint: Path | None) -> Path:
     """Roll out `cfg.eval.episodes` episodes, score them, write the eval artifact; return its path."""
-    from src.eval import summary
-    from src.eval.metrics import static_floor
-    from src.eval.rollout import rollout, score
-    from src.rl.setup import make_env
-
     episodes = int(cfg.eval.episodes)
     env = make_env(cfg, episodes)
     policy, state = None, {}

@@ -36,10 +36,18 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
-from src import quat  # noqa: E402
+from src import artifacts, quat  # noqa: E402
 from src.data.demo import HINGE_AXIS  # noqa: E402
+from src.data.demo import object_xml as demo_object_xml  # noqa: E402
+from src.data.pipeline import prepare_demo  # noqa: E402
 from src.entry import stage_main  # noqa: E402
 from src.errors import StageError  # noqa: E402
+from src.eval.evaluate import load_policy, resolve_target  # noqa: E402
+from src.eval.rollout import evaluation_mode  # noqa: E402
+from src.rl.setup import make_env  # noqa: E402
+from src.sim.handmodel import load_hand  # noqa: E402
+from src.sim.layout import add_sensors  # noqa: E402
+from src.sim.scene import build_scene  # noqa: E402
 
 log = logging.getLogger("render")
 GHOST_RGBA = (0.2, 0.9, 0.3, 0.35)
@@ -67,10 +75,6 @@ def add_ghost(spec: mujoco.MjSpec) -> None:
 
 
 def render_model(env_cfg: DictConfig, object_xml: Path) -> mujoco.MjModel:
-    from src.sim.handmodel import load_hand
-    from src.sim.layout import add_sensors
-    from src.sim.scene import build_scene
-
     scene = build_scene(load_hand(env_cfg.hand), object_xml, env_cfg.sim)
     add_sensors(scene)
     add_ghost(scene.spec)
@@ -101,10 +105,6 @@ def frames(model: mujoco.MjModel, qpos: np.ndarray, target: np.ndarray, size: tu
 
 def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray, np.ndarray, Path]:
     """One deterministic episode: qpos per frame (T, nq), demo object states (T, 8), object model path."""
-    from src.eval.evaluate import load_policy
-    from src.eval.rollout import evaluation_mode
-    from src.rl.setup import make_env
-
     env = make_env(cfg, 1)
     policy = load_policy(checkpoint, cfg, 1, env.device)[0] if checkpoint is not None else None
     evaluation_mode(env)
@@ -118,12 +118,8 @@ def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray
         env.t = env.t + 1
         qpos.append(env.backend.qpos[0].double().cpu().numpy().copy())
         obs = env.observe()
-    from src import artifacts
-    from src.data.demo import object_xml
-    from src.data.pipeline import prepare_demo  # the object model the environment was built with
-
-    demo = artifacts.load(prepare_demo(cfg), "demo")
-    return np.stack(qpos), env.task.obj.cpu().numpy(), object_xml(demo)
+    demo = artifacts.load(prepare_demo(cfg), "demo")  # the object model the environment was built with
+    return np.stack(qpos), env.task.obj.cpu().numpy(), demo_object_xml(demo)
 
 
 def write_outputs(images: list[np.ndarray], out_dir: Path, stem: str, fps: int) -> tuple[Path, Path]:
@@ -143,8 +139,6 @@ def write_outputs(images: list[np.ndarray], out_dir: Path, stem: str, fps: int) 
 
 @stage_main("render", "an MP4 and a PNG strip of a rollout, the demonstrated object ghosted", "eval.target")
 def main(cfg: DictConfig) -> Path:
-    from src.eval.evaluate import resolve_target
-
     if os.environ.get("MUJOCO_GL") == "none":
         raise StageError("no offscreen OpenGL: neither EGL nor OSMesa works here (install libegl1 or libosmesa6)")
     run_cfg, run_dir, checkpoint = resolve_target(cfg)

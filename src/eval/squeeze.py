@@ -15,6 +15,8 @@ from omegaconf import DictConfig
 
 from src.entry import stage_main
 from src.errors import StageError
+from src.eval.rollout import rollout, score
+from src.rl.setup import make_env
 
 
 def squeeze_actions(env, distance: torch.Tensor) -> torch.Tensor:
@@ -35,8 +37,6 @@ def squeeze_actions(env, distance: torch.Tensor) -> torch.Tensor:
 
 def probe(env, distances: list[float]) -> dict[str, torch.Tensor]:
     """One evaluation episode per distance -> ADD-AUC (E,), final object height change (E,) and the demo's."""
-    from src.eval.rollout import rollout, score
-
     d = torch.tensor(distances, dtype=torch.float32, device=env.device)
     achieved, alive = rollout(env, lambda _obs: squeeze_actions(env, d))  # the evaluation's own episode loop
     s = score(achieved, alive, env.task.obj, env.task.part_points)
@@ -49,8 +49,6 @@ def probe(env, distances: list[float]) -> dict[str, torch.Tensor]:
 
 @stage_main("squeeze", "scripted squeeze-and-follow probe: can the hands lift the object at all")
 def main(cfg: DictConfig) -> None:
-    from src.rl.setup import make_env
-
     distances = [float(x) for x in cfg.eval.squeeze]
     if not distances:
         raise StageError("eval.squeeze: expected a list of distances in metres, e.g. [0,0.04,0.08]")

@@ -5,12 +5,11 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from src.entry import stage_main
+from src.retarget.pipeline import ensure_retarget
 
 
 @stage_main("retarget", "kinematic retargeting of both hands over a clip, then the object-aware replay")
 def main(cfg: DictConfig) -> Path:
-    from src.retarget.pipeline import ensure_retarget
-
     return ensure_retarget(cfg)
 
 

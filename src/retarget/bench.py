@@ -19,6 +19,7 @@ import torch
 
 from src import entry
 from src.artifacts import SIDES, load
+from src.config_checks import ConfigValueError, check
 from src.errors import StageError
 from src.retarget import replay as R
 from src.retarget.kinematic import TIP_NAMES, RetargetSettings, SideProblem, retarget_side
@@ -60,8 +61,6 @@ def command_line(name: str, description: str, own_keys: tuple[str, ...], argv: l
 def composed(name: str, overrides: list[str], defaults: dict[str, str] | None = None):
     """`compose` with the stages' one-line answers to an unknown key or a bad value (exit 2)."""
     from hydra.errors import ConfigCompositionException, OverrideParseException
-
-    from src.config_checks import ConfigValueError, check
 
     try:
         cfg = compose(overrides, defaults)

@@ -18,8 +18,10 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
 from src.artifacts import load  # noqa: E402
-from src.retarget.kinematic import SideProblem  # noqa: E402
-from src.retarget.pipeline import demo_path  # noqa: E402
+from src.contact.pipeline import ensure_contacts, posed_parts  # noqa: E402
+from src.retarget.bench import command_line, composed  # noqa: E402
+from src.retarget.kinematic import RetargetSettings, SideProblem  # noqa: E402
+from src.retarget.pipeline import _plain, demo_path, ensure_retarget  # noqa: E402
 from src.sim.handmodel import load_hand  # noqa: E402
 
 SHOW_KEYS = ("frames", "out")
@@ -33,10 +35,6 @@ def _base_to_world(p: np.ndarray, pos: np.ndarray, quat: np.ndarray) -> np.ndarr
 
 
 def draw(cfg, frames: list[int], out: Path) -> Path:
-    from src.contact import ensure_contacts
-    from src.contact.pipeline import posed_parts
-    from src.retarget import ensure_retarget
-
     ret = load(ensure_retarget(cfg), "retarget")
     con = load(ensure_contacts(cfg), "contacts")
     demo = load(demo_path(cfg), "demo")
@@ -82,15 +80,10 @@ def draw(cfg, frames: list[int], out: Path) -> Path:
 
 
 def _settings(cfg):
-    from src.retarget.kinematic import RetargetSettings
-    from src.retarget.pipeline import _plain
-
     return RetargetSettings.from_cfg(_plain(cfg.retarget))
 
 
 def main(argv: list[str] | None = None) -> None:
-    from src.retarget.bench import command_line, composed
-
     opts, rest = command_line("retarget-show", DESCRIPTION, SHOW_KEYS, argv)
     cfg = composed("retarget-show", rest, {"clip": "clip=lidbox-0-100"})
     frames = [int(f) for f in opts.get("frames", "0,40,80").split(",")]

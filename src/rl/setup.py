@@ -12,10 +12,10 @@ from omegaconf import OmegaConf
 
 from src import artifacts
 from src.artifacts import SIDES, Artifact
-from src.contact import ensure_contacts
+from src.contact.pipeline import ensure_contacts
 from src.data.demo import object_xml
 from src.data.pipeline import prepare_demo
-from src.retarget import ensure_retarget
+from src.retarget.pipeline import ensure_retarget
 from src.rl import observations as O
 from src.rl.actions import ActionMap
 from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig

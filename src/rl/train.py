@@ -22,9 +22,11 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from src.artifacts import write_text_atomic
+from src.artifacts import Provenance, write_text_atomic
 from src.entry import stage_main
 from src.errors import StageError
+from src.eval.evaluate import evaluate_run
+from src.eval.rollout import rollout, score
 from src.rl import checkpoint as ckpt
 from src.rl import signals
 from src.rl.curriculum import TERMS, ManipTransSchedule, VirtualControllerCurriculum
@@ -294,8 +296,6 @@ class Trainer:
         return c is None or c.settled(self.iteration)
 
     def evaluate(self) -> tuple[float, float]:
-        from src.eval.rollout import rollout, score
-
         if self.eval_env is None:
             self.eval_env = make_env(self.cfg, int(self.cfg.eval.episodes))
         e = self.eval_env
@@ -304,8 +304,6 @@ class Trainer:
         return auc.mean().item(), auc.std(unbiased=False).item()
 
     def _write_policy_artifact(self) -> None:
-        from src.artifacts import Provenance
-
         n = self.ppo.obs_norm
         ckpt.save_policy_artifact(
             self.run_dir / "policy.npz",
@@ -383,8 +381,6 @@ def train(cfg: DictConfig) -> Path:
     with RunLock(run_dir):
         state = prepare_run_dir(cfg, run_dir)
         if not cfg.method.learn:
-            from src.eval.evaluate import evaluate_run
-
             log.info("%s does not learn: evaluating the replay of the retargeted joints", cfg.method.name)
             evaluate_run(cfg, run_dir, None)
             return run_dir
@@ -397,8 +393,6 @@ def train(cfg: DictConfig) -> Path:
             with signals.graceful_stop():
                 trainer.run()
             signals.raise_if_stopped(trainer.iteration, run_dir)
-        from src.eval.evaluate import evaluate_run
-
         evaluate_run(cfg, run_dir, run_dir / f"{cfg.eval.checkpoint}.pt")
     return run_dir
 

@@ -16,6 +16,8 @@ import torch
 from omegaconf import DictConfig
 
 from src.entry import stage_main
+from src.rl.setup import make_env
+from src.sim.backends import resolve_backend
 from src.sim.timing import sync, timed
 
 log = logging.getLogger("bench")
@@ -87,9 +89,6 @@ def profile_env(env, steps: int) -> dict[str, float]:
     aliases={"num_envs": "bench.num_envs", "steps": "bench.steps"},
 )
 def main(cfg: DictConfig) -> str:
-    from src.rl.setup import make_env
-    from src.sim.backends import resolve_backend
-
     n, steps, warmup = int(cfg.bench.num_envs), int(cfg.bench.steps), int(cfg.bench.warmup)
     t0 = time.perf_counter()
     env = make_env(cfg, n)

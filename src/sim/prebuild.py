@@ -15,8 +15,12 @@ import os
 
 from omegaconf import DictConfig
 
+from src import artifacts
+from src.data.pipeline import prepare_demo
 from src.entry import stage_main
 from src.errors import StageError
+from src.rl.setup import scene_model, warp_sizes
+from src.sim.handmodel import load_hand
 
 log = logging.getLogger("prebuild")
 
@@ -28,12 +32,8 @@ def main(cfg: DictConfig) -> str:
         os.environ["WARP_CACHE_PATH"] = os.path.abspath(str(p.cache))
     import warp as wp
 
-    from src import artifacts
-    from src.data.pipeline import prepare_demo
-    from src.rl.setup import scene_model, warp_sizes
-    from src.sim.backends.warp import FORMATS, default_njmax, prebuild
+    from src.sim.backends.warp import FORMATS, default_njmax, prebuild  # imports warp: after WARP_CACHE_PATH
     from src.sim.backends.warp_compile import CudaTarget
-    from src.sim.handmodel import load_hand
 
     try:
         target = CudaTarget(arch=int(p.arch), sm_count=int(p.sm_count))

@@ -11,6 +11,7 @@ import numpy as np
 import torch
 
 from src.sim.backends.base import SimBackend
+from src.sim.backends.cpu import CpuBackend
 
 
 def resolve_backend(name: str) -> str:
@@ -40,10 +41,8 @@ def make_backend(
     """
     name = resolve_backend(backend)
     if name == "cpu":
-        from src.sim.backends.cpu import CpuBackend
-
         return CpuBackend(model, num_worlds, substeps=substeps, **options)
-    from src.sim.backends.warp import WarpBackend
+    from src.sim.backends.warp import WarpBackend  # warp and mujoco_warp load only when they are used
 
     return WarpBackend(model, num_worlds, substeps=substeps, device=device, qpos_init=qpos_init, **options)
 
