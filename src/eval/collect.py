@@ -21,13 +21,18 @@ import math
 from pathlib import Path
 
 import numpy as np
+import torch
 import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from src import artifacts
 from src.artifacts import ArtifactError, atomic_file
-from src.entry import StageError, stage_main
+from src.data.pipeline import prepare_demo
+from src.entry import stage_main
+from src.errors import StageError
 from src.eval import summary
+from src.eval.metrics import static_floor
+from src.eval.sweep import read_log
 
 log = logging.getLogger("collect")
 RUN_KEYS = ("method.name", "hand.name", "clip.name", "seed")
@@ -58,12 +63,6 @@ def run_name(cfg: DictConfig) -> str:
     return f"{cfg.method.name}-{cfg.hand.name}-{cfg.clip.name}-seed{cfg.seed}{tag}"
 
 
-def read_log(path: Path) -> list[list[str]]:
-    """Header and rows of a log.csv or log.csv.gz."""
-    with gzip.open(path, "rt", newline="") if path.suffix == ".gz" else path.open(newline="") as f:
-        return list(csv.reader(f))
-
-
 def thin(table: list[list[str]], max_rows: int) -> list[list[str]]:
     """At most about `max_rows` rows: every k-th, plus every row with an evaluation (add_auc) and the last."""
     head, rows = table[0], table[1:]
@@ -91,11 +90,6 @@ class Floors:
         self.known: dict[str, float] = {}
 
     def of(self, run_cfg: DictConfig, art: artifacts.Artifact, where: str) -> float:
-        import torch
-
-        from src.data.prepare import prepare_demo
-        from src.eval.metrics import static_floor
-
         cfg = self.base.copy()
         cfg.clip = run_cfg.clip
         cfg.data = OmegaConf.merge(cfg.data, run_cfg.data)
