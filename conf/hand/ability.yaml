@@ -1,6 +1,7 @@
 # Ability Hand (PSYONIC): 10 finger joints, 6 motors (4 mimic couplings). Left and right hand, each on a floating 6-DoF wrist.
-# Sources (reference data, not committed): /work/shared/hands/ability/ (URDFs from dex-urdf via DexMachina,
-# retarget_config.yaml), /work/shared/hands/HANDS.md and section 3 of reference-implementation-facts.md.
+# Sources (reference data, not committed): ../shared/hands/ability/ from the repository root, or
+# $DEXMACHINA_HANDS_SRC/ability/ (URDFs from dex-urdf via DexMachina, retarget_config.yaml), HANDS.md in that
+# hands folder and section 3 of reference-implementation-facts.md.
 # The MJCF files below are generated from the URDFs by `python -m src.sim.hands build hand=ability`.
 name: ability
 source:  # read only by `build`; runs use the MJCF below

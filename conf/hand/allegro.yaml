@@ -1,6 +1,7 @@
 # Allegro Hand (Wonik Robotics): 4 fingers x 4 joints, no coupling. Left and right hand, each on a floating 6-DoF wrist.
-# Sources (reference data, not committed): /work/shared/hands/allegro/ (URDFs from dex-urdf via DexMachina,
-# retarget_config.yaml), /work/shared/hands/HANDS.md and section 3 of reference-implementation-facts.md.
+# Sources (reference data, not committed): ../shared/hands/allegro/ from the repository root, or
+# $DEXMACHINA_HANDS_SRC/allegro/ (URDFs from dex-urdf via DexMachina, retarget_config.yaml), HANDS.md in that
+# hands folder and section 3 of reference-implementation-facts.md.
 # The MJCF files below are generated from the URDFs by `python -m src.sim.hands build hand=allegro`.
 name: allegro
 source:  # read only by `build`; runs use the MJCF below
