@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 import trimesh
-from conftest import last_line, run_module
+from conftest import last_line
 from omegaconf import OmegaConf
 
 from src.sim.handmodel import load_hand
@@ -80,13 +80,13 @@ def toy_urdfs(tmp_path) -> tuple[Path, Path]:
     return paths[0], paths[1]
 
 
-def test_add_makes_a_usable_hand(tmp_path, toy_urdfs):
+def test_add_makes_a_usable_hand(tmp_path, toy_urdfs, entry):
     import pytorch_kinematics as pk
     import torch
 
     left, right = toy_urdfs
     out = tmp_path / "repo"
-    r = run_module("src.sim.hands", "add", "name=toy", f"left_urdf={left}", f"right_urdf={right}", f"out_root={out}")
+    r = entry("src.sim.hands", "add", "name=toy", f"left_urdf={left}", f"right_urdf={right}", f"out_root={out}")
     assert r.returncode == 0, r.stderr
     yaml_path = Path(last_line(r.stdout))
     assert yaml_path == out / "conf" / "hand" / "toy.yaml"
@@ -129,11 +129,9 @@ def test_add_makes_a_usable_hand(tmp_path, toy_urdfs):
         assert np.isfinite(d.qpos).all()
 
 
-def test_add_refuses_an_existing_name(tmp_path, toy_urdfs):
+def test_add_refuses_an_existing_name(tmp_path, toy_urdfs, entry):
     left, right = toy_urdfs
     (tmp_path / "conf" / "hand").mkdir(parents=True)
     (tmp_path / "conf" / "hand" / "toy.yaml").write_text("name: toy\n")
-    r = run_module(
-        "src.sim.hands", "add", "name=toy", f"left_urdf={left}", f"right_urdf={right}", f"out_root={tmp_path}"
-    )
+    r = entry("src.sim.hands", "add", "name=toy", f"left_urdf={left}", f"right_urdf={right}", f"out_root={tmp_path}")
     assert r.returncode == 2 and "already exists" in r.stderr

@@ -6,8 +6,6 @@ import csv
 import gzip
 from pathlib import Path
 
-from conftest import run_module
-
 from src.eval.curves import time_to_solve
 from src.rl.logger import COLUMNS
 
@@ -38,9 +36,9 @@ def test_time_to_solve_reads_the_last_evaluation_by_each_mark():
     assert solved == 5.0
 
 
-def test_curves_entry_writes_the_table_and_the_figure(tmp_path):
+def test_curves_entry_writes_the_table_and_the_figure(tmp_path, entry):
     write_log(tmp_path / "runs" / "a" / "log.csv", rows([(1.0, "0.40"), (2.5, "0.82")]))
-    r = run_module("src.eval.curves", str(tmp_path))
+    r = entry("src.eval.curves", str(tmp_path))
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip().splitlines()[-1].endswith("figures/curves.png")
     table = (tmp_path / "figures" / "time-to-solve.md").read_text()

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import run_module
 from data_fixtures import T, make_arctic_raw, processed_dict, write_arctic_template, write_object_npy, write_processed
 
 from src.data.prepare import prepare_demo
@@ -136,8 +135,8 @@ def test_missing_root_and_bad_options(tmp_path, fails):
     fails(r"holds no ARCTIC .* or DexMachina .* data", "clip=boxy-0-10", f"data.root={tmp_path}")
 
 
-def test_entry_exits_2_with_one_line(tmp_path):
-    r = run_module("src.data.prepare", "clip=ketchup-0-100", f"paths.cache={tmp_path}")
+def test_entry_exits_2_with_one_line(tmp_path, entry):
+    r = entry("src.data.prepare", "clip=ketchup-0-100", f"paths.cache={tmp_path}")
     assert r.returncode == 2
     assert r.stderr.strip().splitlines()[-1].startswith("prepare: clip ketchup-0-100: 'ketchup' is not a built-in")
     assert r.stdout.strip() == ""

@@ -9,7 +9,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from conftest import last_line, run_module
+from conftest import last_line
 from scipy.spatial import ConvexHull, cKDTree
 
 from src.data.demo import load_demo, object_xml, part_poses
@@ -199,8 +199,8 @@ def test_reuse_and_rebuild(demos, cache, compose):
     assert other != path and load_demo(other)["part_points"].shape == (2, 500, 3)
 
 
-def test_entries_print_the_path_last(demos, cache, tmp_path):
-    r = run_module("src.data.prepare", "clip=lidbox-0-100", f"paths.cache={cache}")
+def test_entries_print_the_path_last(demos, cache, tmp_path, entry):
+    r = entry("src.data.prepare", "clip=lidbox-0-100", f"paths.cache={cache}")
     assert r.returncode == 0, r.stderr
     assert Path(last_line(r.stdout)) == demos["lidbox-0-100"].path.resolve() or last_line(r.stdout) == str(
         demos["lidbox-0-100"].path

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-from conftest import run_module
 
 ENTRIES = [
     "src.data.prepare",
@@ -17,15 +16,15 @@ ENTRIES = [
 
 
 @pytest.mark.parametrize("module", ENTRIES)
-def test_help_lists_groups(module):
-    r = run_module(module, "--help")
+def test_help_lists_groups(module, entry):
+    r = entry(module, "--help")
     assert r.returncode == 0, r.stderr
     for group in ("hand:", "clip:", "method:", "sim:", "rl:", "eval:", "logger:"):
         assert group in r.stdout
 
 
 @pytest.mark.parametrize("module", ENTRIES)
-def test_unknown_hand_is_one_line(module):
-    r = run_module(module, "hand=shadow")
+def test_unknown_hand_is_one_line(module, entry):
+    r = entry(module, "hand=shadow")
     assert r.returncode == 2
     assert r.stderr.strip().count("\n") == 0 and "valid: ability, allegro" in r.stderr

@@ -13,7 +13,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from conftest import ROOT, last_line, run_module
+from conftest import ROOT, last_line
 from omegaconf import OmegaConf
 
 from src.sim.handmodel import load_hand
@@ -214,8 +214,8 @@ def test_committed_mjcf_is_what_the_converter_makes(tmp_path, monkeypatch):
             assert f"sha256 {sha}" in (ROOT / cfg[side].mjcf).read_text(), f"{name} {side}: rebuild it"
 
 
-def test_show_prints_numbers_and_writes_png(tmp_path):
-    r = run_module("src.sim.hands", "show", "hand=inspire", f"paths.outputs={tmp_path}")
+def test_show_prints_numbers_and_writes_png(tmp_path, entry):
+    r = entry("src.sim.hands", "show", "hand=inspire", f"paths.outputs={tmp_path}")
     assert r.returncode == 0, r.stderr
     lines = r.stdout.strip().splitlines()
     assert lines[0].startswith("hand=inspire side=left dof=18 actions=12 mimic=6 K=13 geoms=13 mass=")
@@ -235,8 +235,8 @@ def test_show_falls_back_to_matplotlib_without_opengl(tmp_path, monkeypatch):
     assert len(lines) == 2 and png.stat().st_size > 10_000
 
 
-def test_unknown_verb_and_hand_are_one_line():
-    r = run_module("src.sim.hands", "paint", "hand=allegro")
+def test_unknown_verb_and_hand_are_one_line(entry):
+    r = entry("src.sim.hands", "paint", "hand=allegro")
     assert r.returncode == 2 and "build, show, add" in r.stderr
-    r = run_module("src.sim.hands", "show", "hand=shadow")
+    r = entry("src.sim.hands", "show", "hand=shadow")
     assert r.returncode == 2 and r.stderr.strip().count("\n") == 0 and "valid: ability, allegro" in r.stderr

@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 
 import numpy as np
-from conftest import last_line, run_module
+from conftest import last_line
 
 from src import artifacts
 from src.artifacts import Provenance
@@ -30,7 +30,7 @@ def write_eval(path, method, hand, clip, seed, auc, train_wall_s=None, tag="", r
     artifacts.save(path, "eval", arrays, Provenance("eval", config), meta)
 
 
-def test_heatmap_from_fabricated_sweep(tmp_path):
+def test_heatmap_from_fabricated_sweep(tmp_path, entry):
     values = {}
     for m in ("ours", "objdex"):
         for h in ("allegro", "schunk", "inspire"):
@@ -51,7 +51,7 @@ def test_heatmap_from_fabricated_sweep(tmp_path):
         0,
         0.0,
     )
-    r = run_module("src.eval.heatmap", str(tmp_path))
+    r = entry("src.eval.heatmap", str(tmp_path))
     assert r.returncode == 0, r.stderr
     png = last_line(r.stdout)
     assert png.endswith("heatmap.png") and (tmp_path / "figures" / "bars.png").exists()
@@ -69,50 +69,50 @@ def test_heatmap_from_fabricated_sweep(tmp_path):
     assert "| ours | allegro | 0.750 +- 0.050 (n=2, 3.0 min) |" in md
 
 
-def test_heatmap_grid_lists_cells_no_run_filled(tmp_path):
+def test_heatmap_grid_lists_cells_no_run_filled(tmp_path, entry):
     write_eval(tmp_path / "a" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.6)
-    r = run_module("src.eval.heatmap", str(tmp_path), "eval.grid={methods:[ours,objdex],hands:[allegro,schunk]}")
+    r = entry("src.eval.heatmap", str(tmp_path), "eval.grid={methods:[ours,objdex],hands:[allegro,schunk]}")
     assert r.returncode == 0, r.stderr
     md = (tmp_path / "figures" / "results.md").read_text()
     assert "| ours | allegro | 0.600 +- 0.000 (n=1) |" in md
     assert "| objdex | schunk | not run |" in md and "| ours | schunk | not run |" in md
-    default = run_module("src.eval.heatmap", f"paths.outputs={tmp_path}")  # no folder given: paths.outputs
+    default = entry("src.eval.heatmap", f"paths.outputs={tmp_path}")  # no folder given: paths.outputs
     assert default.returncode == 0, default.stderr
     assert last_line(default.stdout) == str(tmp_path / "figures" / "heatmap.png")
-    bad = run_module("src.eval.heatmap", str(tmp_path), "eval.grid={hand:[allegro]}")
+    bad = entry("src.eval.heatmap", str(tmp_path), "eval.grid={hand:[allegro]}")
     assert bad.returncode != 0 and "eval.grid" in bad.stderr
 
 
-def test_heatmap_joins_several_results_folders(tmp_path):
+def test_heatmap_joins_several_results_folders(tmp_path, entry):
     write_eval(tmp_path / "gpu" / "a" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.8)
     write_eval(tmp_path / "cpu" / "b" / "eval" / "kinematic-eval.npz", "kinematic", "schunk", "lidbox-0-100", 0, 0.4)
     figures = tmp_path / "joined"
     both = f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'cpu'}]"
-    r = run_module("src.eval.heatmap", both, f"eval.figures_dir={figures}")
+    r = entry("src.eval.heatmap", both, f"eval.figures_dir={figures}")
     assert r.returncode == 0, r.stderr
     assert not (tmp_path / "gpu" / "figures").exists()  # joined figures never land in one of the folders
     md = (figures / "results.md").read_text()
     assert "| ours | allegro | 0.800 +- 0.000 (n=1) |" in md
     assert "| kinematic | schunk | 0.400 +- 0.000 (n=1) |" in md
     assert "| ours | schunk | not run |" in md
-    twice = run_module(
+    twice = entry(
         "src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'gpu'}]", f"eval.figures_dir={figures}"
     )
     assert twice.returncode == 0, twice.stderr
     assert "left out" in twice.stderr and "ours allegro lidbox-0-100 seed 0 again" in twice.stderr
     assert "| ours | allegro | 0.800 +- 0.000 (n=1) |" in (figures / "results.md").read_text()  # counted once
-    missing = run_module("src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'nope'}]")
+    missing = entry("src.eval.heatmap", f"eval.sweep_dir=[{tmp_path / 'gpu'},{tmp_path / 'nope'}]")
     assert missing.returncode != 0 and "eval.sweep_dir" in missing.stderr and "nope" in missing.stderr
 
 
-def test_heatmap_keeps_variants_apart_and_one_run_once(tmp_path):
+def test_heatmap_keeps_variants_apart_and_one_run_once(tmp_path, entry):
     # two variants of one seed (run.tag) are two methods, not two seeds
     write_eval(tmp_path / "a" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.8, tag="-pace_true")
     write_eval(tmp_path / "b" / "eval" / "best-eval.npz", "ours", "allegro", "lidbox-0-100", 0, 0.4)
     # one run evaluated twice, its stored run_dir spelled differently (relative, then absolute)
     write_eval(tmp_path / "c" / "eval" / "best-eval.npz", "objdex", "allegro", "lidbox-0-100", 0, 0.5, run_dir="rel/c")
     write_eval(tmp_path / "c" / "eval" / "last-eval.npz", "objdex", "allegro", "lidbox-0-100", 0, 0.1, run_dir="/abs/c")
-    r = run_module("src.eval.heatmap", str(tmp_path))
+    r = entry("src.eval.heatmap", str(tmp_path))
     assert r.returncode == 0, r.stderr
     md = (tmp_path / "figures" / "results.md").read_text()
     assert "| ours | allegro | 0.400 +- 0.000 (n=1) |" in md
@@ -122,12 +122,12 @@ def test_heatmap_keeps_variants_apart_and_one_run_once(tmp_path):
     assert rows[1:] == ["| ours", "| ours-pace_true", "| objdex"]  # a variant sorts after its method
 
 
-def test_curves_refuses_a_list_of_folders(tmp_path):
-    r = run_module("src.eval.curves", f"eval.sweep_dir=[{tmp_path},{tmp_path}]")
+def test_curves_refuses_a_list_of_folders(tmp_path, entry):
+    r = entry("src.eval.curves", f"eval.sweep_dir=[{tmp_path},{tmp_path}]")
     assert r.returncode != 0 and "eval.sweep_dir" in r.stderr and "one folder" in r.stderr
 
 
-def test_heatmap_reads_the_eval_summaries_results_folders_keep(tmp_path):
+def test_heatmap_reads_the_eval_summaries_results_folders_keep(tmp_path, entry):
     from src.eval import summary
 
     def write_summary(run, seed, auc, tag=""):
@@ -143,7 +143,7 @@ def test_heatmap_reads_the_eval_summaries_results_folders_keep(tmp_path):
     write_eval(tmp_path / "b" / "eval" / "best-eval.npz", "ours", "schunk", "lidbox-0-300", 1, 0.5)
     (tmp_path / "c" / "eval").mkdir(parents=True)
     (tmp_path / "c" / "eval" / "best-eval.json").write_text('{"schema": "eval-summary/1"}')  # broken: skipped
-    r = run_module("src.eval.heatmap", str(tmp_path))
+    r = entry("src.eval.heatmap", str(tmp_path))
     assert r.returncode == 0, r.stderr
     assert "skipping" in r.stderr and "missing field" in r.stderr
     md = (tmp_path / "figures" / "results.md").read_text()

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 import torch
-from conftest import ROOT, run_module
+from conftest import ROOT, run_in_process, run_module
 
 from src.rl import checkpoint as ckpt
 
@@ -26,7 +26,7 @@ SMOKE = ("rl=smoke", "method=ours", "eval.episodes=2")
 def outputs(tmp_path_factory) -> Path:
     """An outputs folder whose stage artifacts (demo, retarget, contacts) are built once for the module."""
     out = tmp_path_factory.mktemp("outputs")
-    r = run_module("src.contact", f"paths.outputs={out}")
+    r = run_in_process("src.contact", f"paths.outputs={out}")  # the stage, not its command line, is needed
     assert r.returncode == 0, r.stderr[-3000:]
     return out
 
@@ -175,8 +175,8 @@ def test_sweep_over_a_hyperparameter_runs_and_resumes_every_job(outputs):
         ("rl.ppo.lr=[1", "no viable alternative at input '[1'"),
     ],
 )
-def test_bad_value_or_unknown_key_is_one_line_and_exit_2(override, message):
-    r = run_module("src.rl.train", override, "dry_run=true")
+def test_bad_value_or_unknown_key_is_one_line_and_exit_2(override, message, entry):
+    r = entry("src.rl.train", override, "dry_run=true")
     assert r.returncode == 2, r.stderr
     assert r.stderr.strip().count("\n") == 0 and message in r.stderr and r.stderr.startswith("train: ")
 
@@ -193,8 +193,8 @@ HELP = ["src.rl.train", "src.eval.evaluate", "src.retarget.show", "src.retarget.
 
 
 @pytest.mark.parametrize("module", HELP)
-def test_help_shows_usage_settings_example(module):
-    r = run_module(module, "--help")
+def test_help_shows_usage_settings_example(module, entry):
+    r = entry(module, "--help")
     assert r.returncode == 0, r.stderr
     out = r.stdout
     assert out.startswith(f"usage: python -m {module} ")
@@ -203,10 +203,10 @@ def test_help_shows_usage_settings_example(module):
     assert len(out.splitlines()) < 60 and "<unset>" not in out
 
 
-def test_help_shows_the_values_of_this_command():
-    r = run_module("src.rl.train", "rl=smoke", "--help")
+def test_help_shows_the_values_of_this_command(entry):
+    r = entry("src.rl.train", "rl=smoke", "--help")
     assert "rl.num_envs=4 " in r.stdout and "method=ours " in r.stdout
-    assert "<run dir or checkpoint>" in run_module("src.eval.evaluate", "--help").stdout
+    assert "<run dir or checkpoint>" in entry("src.eval.evaluate", "--help").stdout
 
 
 def test_every_stage_help_names_settings_that_exist(compose):
@@ -221,8 +221,8 @@ def test_every_stage_help_names_settings_that_exist(compose):
             assert OmegaConf.select(cfg, key, default="<unset>") != "<unset>", f"{name}: {key}"
 
 
-def test_whole_config_flag_is_not_taken_for_a_positional_argument():
-    r = run_module("src.eval.evaluate", "--cfg", "job", "eval.episodes=3")
+def test_whole_config_flag_is_not_taken_for_a_positional_argument(entry):
+    r = entry("src.eval.evaluate", "--cfg", "job", "eval.episodes=3")
     assert r.returncode == 0, r.stderr
     assert "episodes: 3" in r.stdout and "target: null" in r.stdout
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import ROOT, last_line, run_module
+from conftest import ROOT, last_line
 from omegaconf import OmegaConf
 
 from src.entry import StageError
@@ -26,8 +26,8 @@ def sections(page: str) -> dict[str, str]:
     return {title: body for title, body in zip(parts[1::2], parts[2::2], strict=True) if "\n|---" in body}
 
 
-def test_report_rewrites_the_committed_pages_byte_for_byte(tmp_path):
-    r = run_module(
+def test_report_rewrites_the_committed_pages_byte_for_byte(tmp_path, entry):
+    r = entry(
         "src.eval.report",
         f"eval.report={tmp_path / 'results.md'}",
         f"eval.readmes={tmp_path / 'readmes'}",
@@ -198,6 +198,6 @@ def test_index_errors_name_the_entry_and_the_field(tmp_path, edit, message):
         results_index.load(res / "index.yaml")
 
 
-def test_report_exits_with_one_line_on_a_missing_index(tmp_path):
-    r = run_module("src.eval.report", f"eval.index={tmp_path / 'none.yaml'}")
+def test_report_exits_with_one_line_on_a_missing_index(tmp_path, entry):
+    r = entry("src.eval.report", f"eval.index={tmp_path / 'none.yaml'}")
     assert r.returncode == 2 and r.stderr.strip().endswith("no such file (the results index; see docs/results.md)")

@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pytest
 import torch
-from conftest import last_line, run_module
+from conftest import last_line
 
 from src import artifacts
 from src.artifacts import ArtifactError, Provenance
@@ -144,17 +144,17 @@ def test_collect_takes_the_floor_from_the_demo_when_the_artifact_lacks_it(tmp_pa
         collect(other, tmp_path / "kept", 500, base)
 
 
-def test_collect_refuses_two_runs_of_one_name_and_a_folder_without_runs(tmp_path, compose):
+def test_collect_refuses_two_runs_of_one_name_and_a_folder_without_runs(tmp_path, compose, entry):
     fake_run(tmp_path / "runs" / "a", compose)
     fake_run(tmp_path / "runs" / "b", compose)
     with pytest.raises(StageError, match="same run"):
         collect(tmp_path / "runs", tmp_path / "kept", 500, compose())
     (tmp_path / "empty").mkdir()
-    r = run_module("src.eval.collect", str(tmp_path / "empty"), f"eval.collect_to={tmp_path / 'kept'}")
+    r = entry("src.eval.collect", str(tmp_path / "empty"), f"eval.collect_to={tmp_path / 'kept'}")
     assert r.returncode == 2 and "no run directory" in r.stderr
-    r = run_module("src.eval.collect", str(tmp_path / "runs" / "a"))
+    r = entry("src.eval.collect", str(tmp_path / "runs" / "a"))
     assert r.returncode == 2 and "eval.collect_to" in r.stderr
-    r = run_module("src.eval.collect", str(tmp_path / "runs" / "a"), f"eval.collect_to={tmp_path / 'one'}")
+    r = entry("src.eval.collect", str(tmp_path / "runs" / "a"), f"eval.collect_to={tmp_path / 'one'}")
     assert r.returncode == 0, r.stderr
     assert last_line(r.stdout) == str(tmp_path / "one")
 

@@ -12,7 +12,7 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT, run_module
+from conftest import ROOT
 
 from src.entry import StageError
 from src.rundir import variant
@@ -68,18 +68,18 @@ def test_values_that_are_not_plain_words_are_hashed():
     assert variant(long).startswith("-h") and len(variant(long)) == 12
 
 
-def test_compose_and_the_command_line_name_a_run_alike(compose):
+def test_compose_and_the_command_line_name_a_run_alike(compose, entry):
     assert compose().run.dir == BASE
     cfg = compose("rl.ppo.lr=1e-3", "eval.episodes=3")
     assert cfg.run.dir == BASE + "-rl.ppo.lr_0.001" and list(cfg.run.overrides) == ["rl.ppo.lr=1e-3"]
     assert compose("rl.ppo.lr=1e-3", "run.variant=-mine").run.dir == BASE + "-mine"  # given: kept
-    r = run_module("src.rl.train", "rl.ppo.lr=1e-3", "eval.episodes=3", "dry_run=true")
+    r = entry("src.rl.train", "rl.ppo.lr=1e-3", "eval.episodes=3", "dry_run=true")
     assert r.returncode == 0, r.stderr
     assert f"run directory: {BASE}-rl.ppo.lr_0.001\n" in r.stderr
 
 
-def test_each_sweep_job_gets_its_own_directory():
-    r = run_module("src.rl.train", "-m", "rl.ppo.lr=3e-4,1e-3", "seed=0,1", "dry_run=true")
+def test_each_sweep_job_gets_its_own_directory(entry):
+    r = entry("src.rl.train", "-m", "rl.ppo.lr=3e-4,1e-3", "seed=0,1", "dry_run=true")
     assert r.returncode == 0, r.stderr
     dirs = [ln.split("run directory: ")[1] for ln in r.stderr.splitlines() if "run directory: " in ln]
     base = "outputs/runs/default/allegro/lidbox-0-100/ours/seed"
@@ -103,11 +103,11 @@ def hold(run_dir) -> subprocess.Popen:
     return p
 
 
-def test_training_in_a_locked_run_dir_is_refused_with_the_holder(tmp_path):
+def test_training_in_a_locked_run_dir_is_refused_with_the_holder(tmp_path, entry):
     run = tmp_path / "run"
     holder = hold(run)
     try:
-        r = run_module("src.rl.train", "rl=smoke", f"run.dir={run}", f"paths.outputs={tmp_path}", timeout=120)
+        r = entry("src.rl.train", "rl=smoke", f"run.dir={run}", f"paths.outputs={tmp_path}", timeout=120)
     finally:
         holder.kill()
         holder.wait()

@@ -51,6 +51,7 @@ print(json.dumps(out))
 """
 
 
+@pytest.mark.slow  # a fresh Warp compiling dozens of kernels for the CPU: 1-2 minutes
 def test_workers_compile_every_module_the_backend_launches(tmp_path):
     env = dict(os.environ, WARP_CACHE_PATH=str(tmp_path / "kernels"))
     cmd = [sys.executable, "-c", CHILD, XML]
@@ -111,6 +112,7 @@ print(json.dumps(out))
 """
 
 
+@pytest.mark.slow  # NVRTC compiling every variant for sm_90: about a minute
 def test_prebuild_writes_cuda_binaries_for_every_variant_without_a_gpu(tmp_path):
     env = dict(os.environ, WARP_CACHE_PATH=str(tmp_path / "kernels"), CUDA_VISIBLE_DEVICES="")
     res = subprocess.run(
@@ -138,9 +140,8 @@ def test_prebuild_writes_cuda_binaries_for_every_variant_without_a_gpu(tmp_path)
         ("prebuild.arch=sm90", "whole numbers"),
     ],
 )
-def test_prebuild_bad_options_are_one_line_errors(override, message, tmp_path):
-    env = dict(os.environ, WARP_CACHE_PATH=str(tmp_path / "kernels"))
-    cmd = [sys.executable, "-m", "src.sim.prebuild", override, f"paths.outputs={tmp_path}"]
-    res = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+def test_prebuild_bad_options_are_one_line_errors(override, message, tmp_path, entry):
+    env = {"WARP_CACHE_PATH": str(tmp_path / "kernels")}
+    res = entry("src.sim.prebuild", override, f"paths.outputs={tmp_path}", env=env, timeout=300)
     assert res.returncode == 2 and message in res.stderr.strip().splitlines()[-1], res.stderr[-2000:]
     assert not (tmp_path / "kernels").exists()  # nothing written
