@@ -68,6 +68,7 @@ def zeros(env):
     return torch.zeros(env.num_envs, env.act_dim)
 
 
+@pytest.mark.slow  # MuJoCo Warp on the CPU
 def test_warp_worlds_start_in_the_first_frame(world):
     # MuJoCo Warp's graph capture steps every world once before any reset: from `qpos_init`, the episodes'
     # first frame, not from the zero pose, where the hands sit in the floor. With a pool of 8 contacts per

@@ -102,6 +102,7 @@ def test_mimic_hand_reaches_reachable_targets_and_keeps_couplings(name):
     assert np.all(q >= sm.lower - 1e-9) and np.all(q <= sm.upper + 1e-9)
 
 
+@pytest.mark.slow  # 200 LM steps against four L-BFGS-B solves to 1e-15: about 30 s
 def test_batched_optimum_equals_per_frame_solve(tmp_path):
     """smoothness 0: the batched LM and an independent per-frame L-BFGS-B (autograd through pk FK) agree."""
     from fabricate import grasp_demo, write_box_object
