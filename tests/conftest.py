@@ -1,5 +1,5 @@
 """Shared test helpers: run a stage entry as a subprocess or in this process, compose configs with Hydra's
-compose API."""
+compose API, one outputs folder for the session's stage artifacts."""
 
 from __future__ import annotations
 
@@ -89,6 +89,13 @@ def entry(request):
 def last_line(text: str) -> str:
     lines = [ln for ln in text.strip().splitlines() if ln.strip()]
     return lines[-1] if lines else ""
+
+
+@pytest.fixture(scope="session")
+def stage_outputs(tmp_path_factory) -> Path:
+    """One `paths.outputs` for the whole session: the stage artifacts (demo, retarget, contacts) of a hand and
+    clip are built by the first test that needs them and reused (they are cached by provenance) by the rest."""
+    return tmp_path_factory.mktemp("stage-outputs")
 
 
 @pytest.fixture

@@ -178,12 +178,12 @@ PENETRATION_AFTER_MM = 20.0
 
 
 @pytest.fixture(scope="module")
-def synthetic_cfg(tmp_path_factory):
+def synthetic_cfg(stage_outputs):
     from hydra import compose, initialize_config_dir
 
     from src.entry import CONF_DIR
 
-    out = tmp_path_factory.mktemp("outputs")
+    out = stage_outputs  # shared with tests/test_hand_method.py: each hand's stages run once per session
 
     def make(hand: str):
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
