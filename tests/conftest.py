@@ -98,6 +98,13 @@ def stage_outputs(tmp_path_factory) -> Path:
     return tmp_path_factory.mktemp("stage-outputs")
 
 
+@pytest.fixture(scope="session")
+def synthetic_cache(stage_outputs) -> Path:
+    """`paths.cache` of `stage_outputs`: the synthetic clips' demos (and their object models) are prepared once
+    for the session by whichever test asks first."""
+    return stage_outputs / "cache"
+
+
 @pytest.fixture
 def compose():
     """compose(*overrides) -> DictConfig of conf/config.yaml, the run named as on the command line."""

@@ -26,8 +26,8 @@ TABLE_Z, TABLE_XY, TABLE_HALF = 0.95, (0.0, -0.08), 0.1
 
 
 @pytest.fixture(scope="module")
-def cache(tmp_path_factory):
-    return tmp_path_factory.mktemp("synth-cache")
+def cache(synthetic_cache):
+    return synthetic_cache  # shared with the other tests of the session that prepare synthetic clips
 
 
 @pytest.fixture(scope="module")

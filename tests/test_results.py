@@ -21,14 +21,14 @@ from src.eval.metrics import static_floor
 
 
 @pytest.fixture(scope="module")
-def demos(tmp_path_factory):
-    """The two synthetic clips' demo artifacts, prepared once (a few seconds each)."""
+def demos(synthetic_cache):
+    """The two synthetic clips' demo artifacts, prepared once for the session (a few seconds each)."""
     from hydra import compose, initialize_config_dir
 
     from src.data.prepare import prepare_demo
     from src.entry import CONF_DIR
 
-    cache = tmp_path_factory.mktemp("cache")
+    cache = synthetic_cache
     out = {}
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         for clip in ("lidbox-0-100", "lidbox-0-300"):

@@ -22,6 +22,7 @@ def dry_jobs(entry, *overrides: str) -> list[str]:
     return [ln for ln in r.stdout.splitlines() if ln.startswith("job ")]
 
 
+@pytest.mark.slow  # 20 jobs, each composed twice by Hydra's sweeper: 15-20 s even in this process
 def test_readme_sweep_gives_20_distinct_jobs(entry):
     jobs = dry_jobs(entry, "hand=allegro,schunk", "method=ours,objdex", "seed=0-4")
     assert len(jobs) == 20 and len(set(jobs)) == 20
