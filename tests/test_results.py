@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pytest
 import torch
-from conftest import last_line, run_module
+from conftest import last_line
 
 from src import artifacts
 from src.artifacts import ArtifactError, Provenance
@@ -21,14 +21,14 @@ from src.eval.metrics import static_floor
 
 
 @pytest.fixture(scope="module")
-def demos(tmp_path_factory):
-    """The two synthetic clips' demo artifacts, prepared once (a few seconds each)."""
+def demos(synthetic_cache):
+    """The two synthetic clips' demo artifacts, prepared once for the session (a few seconds each)."""
     from hydra import compose, initialize_config_dir
 
     from src.data.pipeline import prepare_demo
     from src.entry import CONF_DIR
 
-    cache = tmp_path_factory.mktemp("cache")
+    cache = synthetic_cache
     out = {}
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         for clip in ("lidbox-0-100", "lidbox-0-300"):
@@ -144,17 +144,17 @@ def test_collect_takes_the_floor_from_the_demo_when_the_artifact_lacks_it(tmp_pa
         collect(other, tmp_path / "kept", 500, base)
 
 
-def test_collect_refuses_two_runs_of_one_name_and_a_folder_without_runs(tmp_path, compose):
+def test_collect_refuses_two_runs_of_one_name_and_a_folder_without_runs(tmp_path, compose, entry):
     fake_run(tmp_path / "runs" / "a", compose)
     fake_run(tmp_path / "runs" / "b", compose)
     with pytest.raises(StageError, match="same run"):
         collect(tmp_path / "runs", tmp_path / "kept", 500, compose())
     (tmp_path / "empty").mkdir()
-    r = run_module("src.eval.collect", str(tmp_path / "empty"), f"eval.collect_to={tmp_path / 'kept'}")
+    r = entry("src.eval.collect", str(tmp_path / "empty"), f"eval.collect_to={tmp_path / 'kept'}")
     assert r.returncode == 2 and "no run directory" in r.stderr
-    r = run_module("src.eval.collect", str(tmp_path / "runs" / "a"))
+    r = entry("src.eval.collect", str(tmp_path / "runs" / "a"))
     assert r.returncode == 2 and "eval.collect_to" in r.stderr
-    r = run_module("src.eval.collect", str(tmp_path / "runs" / "a"), f"eval.collect_to={tmp_path / 'one'}")
+    r = entry("src.eval.collect", str(tmp_path / "runs" / "a"), f"eval.collect_to={tmp_path / 'one'}")
     assert r.returncode == 0, r.stderr
     assert last_line(r.stdout) == str(tmp_path / "one")
 
