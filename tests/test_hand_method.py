@@ -78,7 +78,7 @@ def test_every_hand_steps_every_learning_method(hand, method, compose, stage_out
     t = e["terminations"]
     ends = {"drop", "unstable"} | ({"early"} if t["early_task"] > 0 else set())
     limits = any(t[k] > 0 for k in ("max_keypoint_error", "max_object_error", "max_object_rotation"))
-    if limits or env.limits is not None:  # configured, or set by the curriculum (maniptrans)
+    if limits or env.conditions.limits is not None:  # configured, or set by the curriculum (maniptrans)
         ends.add("limits")
 
     env.reset(torch.ones(B, dtype=torch.bool))
