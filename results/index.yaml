@@ -13,6 +13,11 @@ recipes:
     paced to end by a fixed share of the budget; training ends episodes early on a low task reward and on
     the object and keypoint errors (`maniptrans` keeps its own schedule)
 
+  reference: >-
+    the reference release's recipe (issue 43): a PD force on the object's 7 DoFs in physical units (kp 80,
+    kv 5, 50 N limit, gravity uncompensated), the epoch-gated curriculum with per-world gains, dial-back and
+    hard stop, the reference's rewards (masked contact), early reset and rl_games-style PPO
+
 solve_marks: [2, 4]
 solve_bar: 0.8
 
@@ -457,6 +462,19 @@ folders:
     startup: solve.txt
     note: Two variants side by side on a fresh machine, after it built the kernels (`solve.txt`, counted into the
       minutes); start both commands together.
+  h200-2026-12-22-reference:
+    card: NVIDIA H200
+    date: '2026-12-22'
+    git: a736aef
+    recipe: reference
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500 rl.max_minutes=4.1
+    budget: 'rl.max_epochs=1000 of 4096 worlds x 16 steps; stopped by rl.max_minutes=4.1 at epoch 651 (42.7 M samples)'
+    note: Alone on the card, kernels compiled beforehand on a CPU and loaded. The curriculum's counts are the
+      reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800). The device
+      session's time ran out at epoch 651, with kp at 4.65 after 27 decays; the evaluated checkpoint is the
+      last policy, scored with the controller off.
   h200-2026-12-20-ours-alone:
     card: NVIDIA H200
     date: '2026-12-20'
@@ -518,6 +536,21 @@ tables:
       - bench-cpu-2026-12-20/bench-16-run2.txt
       - bench-cpu-2026-12-20/bench-64-run1.txt
       - bench-cpu-2026-12-20/bench-64-run2.txt
+
+  - id: reference
+    title: The reference's recipe, `ours` on the short clip
+    kind: runs
+    question: Does `ours` as the reference release trains it (PD controller, gated curriculum, reference rewards and PPO) lift the short clip's box?
+    prose: >-
+      One seed, Allegro, 4096 worlds alone on an H200, stopped at epoch 651 of its 1000-epoch budget when the
+      device time ran out. The gains stayed at kp 80 for 420 epochs: the contact gate (mean weighted contact
+      reward of the last 30 reset events >= 0.01) held every decay until the policy learned to touch the box
+      (gate_contact 1e-4 at epoch 50, 0.014 at 440); then the gains fell every 8 epochs, to kp 4.65. With the
+      controller off the last policy scores 0.837, above the 0.8 bar; `task_aux` and `objdex` at this budget,
+      and seeds 1 and 2, are still to run.
+    runs:
+      - path: h200-2026-12-22-reference/ours-allegro-lidbox-0-100-seed0
+        label: ours, reference recipe, 4096 worlds
 
   - id: time-to-solve
     title: Time to solve the short clip

@@ -139,18 +139,18 @@ def test_stop_signal_saves_and_exits_with_one_line(outputs, sig, code):
 
 @pytest.mark.slow
 def test_sweep_over_a_hyperparameter_runs_and_resumes_every_job(outputs):
-    args = ("-m", *SMOKE, f"paths.outputs={outputs}", "rl.ppo.lr=3e-4,1e-3")
+    args = ("-m", *SMOKE, f"paths.outputs={outputs}", "rl.ppo.lr=1e-4,3e-4,1e-3")  # three jobs, no run.tag
     r = run_module("src.rl.train", *args)
     assert r.returncode == 0, r.stderr[-3000:]
     base = outputs / "runs/smoke/allegro/lidbox-0-100/ours"
-    for lr in ("0.0003", "0.001"):
+    for lr in ("0.0001", "0.0003", "0.001"):
         run = base / f"seed0-rl.ppo.lr_{lr}"
         assert iterations(run) == [1, 2, 3] and (run / "eval" / "best-eval.npz").is_file()
         assert (run / "overrides.yaml").read_text().strip() == f"- rl.ppo.lr={lr}"
         assert torch.load(run / "last.pt", weights_only=False)["config"]["rl"]["ppo"]["lr"] == float(lr)
     again = run_module("src.rl.train", *args)
     assert again.returncode == 0, again.stderr[-3000:]
-    assert again.stderr.count("resuming ") == 2
+    assert again.stderr.count("resuming ") == 3
 
 
 # ------------------------------------------------------------------------------- bad values, typos, help

@@ -137,11 +137,15 @@ def startup_s(index: Index, f: Folder) -> float:
 
 
 def budget_text(cfg: dict, sharing: int) -> str:
-    """'4.93 min x 4096 worlds, 6 sharing', or 'replay' for a method that does not learn."""
+    """'1000 epochs x 4096 worlds x 16 steps (4.1 min cap), alone'; a run from before the budget was epochs:
+    '4.93 min x 4096 worlds, 6 sharing'; 'replay, no training' for a method that does not learn."""
     if not cfg["method"].get("learn", True):
         return "replay, no training"
     rl = cfg["rl"]
     alone = "alone" if sharing == 1 else f"{sharing} sharing"
+    if "max_epochs" in rl:
+        cap = f"{rl['max_minutes']:g} min cap"
+        return f"{rl['max_epochs']} epochs x {rl['num_envs']} worlds x {rl['horizon']} steps ({cap}), {alone}"
     return f"{rl['max_minutes']:g} min x {rl['num_envs']} worlds, {alone}"
 
 
