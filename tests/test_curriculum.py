@@ -3,38 +3,27 @@ the dial-back and the hard stop; epoch counts scaling with the budget; the Manip
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 import torch
 
-from src.rl.curriculum import ManipTransSchedule, VirtualControllerCurriculum, exp_schedule, scaled
+from src.entry import compose
+from src.rl.curriculum import VirtualControllerCurriculum, exp_schedule, scaled
+from src.rl.train import make_curriculum
 
-REFERENCE = dict(  # conf/method/ours.yaml
-    kp_init=80.0,
-    kv_init=5.0,
-    force_init=50.0,
-    decay=(0.9, 0.9, 1.0),
-    lower=(0.8, 0.8, 1.0),
-    thresholds={"task": 0.6, "imitation": 0.01, "bc": 0.01, "contact": 0.01},
-    window=30,
-    wait=100,
-    gap=40,
-    length_slack=2,
-    zero_kp=0.05,
-    zero_force=0.01,
-    zero_lower_kp=0.1,
-    dialback_length=80,
-    dialback_wait=500,
-    dialback_kp=0.98,
-    zero_epochs=1000,
-    timing_epochs=5000,
-    pace=False,
-    max_epochs=5000,
-    episode_steps=99,
-)
+
+def configured(method: str, max_epochs: int = 5000):
+    """The method's curriculum as training builds it from the composed config (conf/method/<method>.yaml), for
+    the reference's 5000 epochs of the short clip (99 steps)."""
+    return make_curriculum(compose([f"method={method}"]).method, max_epochs, 99)
+
+
+REFERENCE = configured("ours")
 
 
 def make(**kw) -> VirtualControllerCurriculum:
-    return VirtualControllerCurriculum(**{**REFERENCE, **kw})
+    return dataclasses.replace(REFERENCE, **kw)
 
 
 def feed(c, task=0.9, aux=0.5, length=99, events=30):
@@ -153,13 +142,13 @@ def test_log_reports_gains_and_gates():
 
 
 def test_maniptrans_schedule_in_epochs():
-    s = ManipTransSchedule(500, 1000, 5000, (9.81, 0.005), (4.0, 1.0), (0.1, 0.05), (0.1, 0.03), (1.57, 0.52), 5000)
+    s = configured("maniptrans")
     v0, v_end = s.values(0), s.values(5000)
     assert v0["gravity"] == pytest.approx(0.0) and v_end["gravity"] == pytest.approx(9.805)
     assert v0["friction"] == 4.0 and v_end["friction"] == pytest.approx(1.0)
     assert s.values(1999)["friction"] == pytest.approx(4.0 * 0.25 ** (3 / 8))  # step 3 of 8
     assert s.update(0) and not s.update(499) and s.update(500)
     assert not s.settled(3999) and s.settled(4000)
-    short = ManipTransSchedule(500, 1000, 5000, (9.81, 0.005), (4.0, 1.0), (0.1, 0.05), (0.1, 0.03), (1.57, 0.52), 1000)
+    short = configured("maniptrans", max_epochs=1000)
     assert (short.interval, short.final) == (100, 800)
     assert exp_schedule(1.0, 0.01, 1000, 100, 1000) == pytest.approx(0.01)

@@ -28,6 +28,7 @@ from src.sim.assets.build import urdf_path
 from src.sim.backends import resolve_backend
 from src.sim.handmodel import HandModel, load_hand
 from src.sim.layout import object_states
+from src.sim.world import compile_scene
 
 BENCH_KEYS = ("repeats", "replay", "dex")
 DESCRIPTION = "time our kinematic retargeting against dex-retargeting, and the object-aware replay"
@@ -191,7 +192,7 @@ def main(argv: list[str] | None = None) -> None:
             print(f"speed-up: {t_dex / t_ours:.1f}x")
     if opts.get("replay", "true").lower() != "false":
         rs = R.ReplaySettings.from_cfg(_plain(cfg.retarget.get("replay")), str(cfg.sim.backend))
-        model, layout = R.compile_with_layout(hand, object_xml(demo), cfg.sim)
+        model, layout = compile_scene(hand, object_xml(demo), cfg.sim)
         q_kin = np.stack([ours_q[s] for s in SIDES], axis=1)
         R.replay(hand, model, layout, q_kin[:2], object_states(demo)[:2], rs)  # warm-up (Warp compiles)
         _, t_rep = R.replay(hand, model, layout, q_kin, object_states(demo), rs)

@@ -28,6 +28,7 @@ from src.retarget.kinematic import RetargetSettings, SideProblem, retarget_side,
 from src.sim.backends import resolve_backend
 from src.sim.handmodel import HandModel, load_hand
 from src.sim.layout import initial_qpos, object_states
+from src.sim.world import compile_scene
 
 log = logging.getLogger("retarget")
 # Settings that change where or how fast, not what: kept out of the provenance key.
@@ -108,7 +109,7 @@ def build(cfg: DictConfig, hand: HandModel, demo: Artifact) -> tuple[dict[str, n
     t_kin = time.perf_counter() - t0
     q_kin = np.stack([kin[side].qpos for side in SIDES], axis=1)  # (T, 2, J)
     obj = object_states(demo)  # (T, 8)
-    model, layout = R.compile_with_layout(hand, object_xml(demo), cfg.sim)
+    model, layout = compile_scene(hand, object_xml(demo), cfg.sim)
     rs = R.ReplaySettings.from_cfg(_plain(cfg.retarget.get("replay")), str(cfg.sim.backend))
     q_rep, t_rep = R.replay(hand, model, layout, q_kin, obj, rs)
     before = R.penetration(model, initial_qpos(model, layout, q_kin, obj))
@@ -118,7 +119,7 @@ def build(cfg: DictConfig, hand: HandModel, demo: Artifact) -> tuple[dict[str, n
     tracking, t_track = {}, 0.0
     if cfg.retarget.get("tracking", True):
         t1 = time.perf_counter()
-        free_model, free_layout = R.compile_with_layout(hand, None, cfg.sim)
+        free_model, free_layout = compile_scene(hand, None, cfg.sim)
         tracking = R.tracking(hand, free_model, free_layout, q_kin, int(cfg.sim.substeps))
         t_track = time.perf_counter() - t1
     arrays, meta = {}, {"names": {}, "metrics": {}}

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -31,7 +30,6 @@ from src.errors import StageError
 from src.sim.backends import make_backend
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, initial_qpos
-from src.sim.world import compile_scene
 
 
 @dataclass(frozen=True)
@@ -52,11 +50,6 @@ class SideReplay:
     keypoints: np.ndarray  # (T, Kp, 3)
     wrist_pose: np.ndarray  # (T, 7) pos + wxyz
     link_pos: np.ndarray  # (T, K, 3)
-
-
-def compile_with_layout(hand: HandModel, object_xml: Path | None, sim_cfg: Any) -> tuple[mujoco.MjModel, SceneLayout]:
-    """The environment's scene (same builder, same sensors) and its layout."""
-    return compile_scene(hand, object_xml, sim_cfg)
 
 
 def replay(
