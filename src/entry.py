@@ -38,7 +38,7 @@ from src.rundir import name_run
 from src.settings import SettingsError
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
-FILE_GROUPS = ("hand", "method", "sim", "rl", "eval", "logger")
+FILE_GROUPS = ("hand", "env", "method", "sim", "rl", "eval", "logger")
 
 
 def group_options(group: str) -> list[str]:
@@ -254,7 +254,7 @@ STAGES: dict[str, StageHelp] = {
         "python -m src.sim.prebuild hand=allegro clip=lidbox-0-100 prebuild.cache=outputs/kernels",
     ),
 }
-GROUP_NAMES = ("hand", "method", "sim", "rl", "eval", "logger")
+GROUP_NAMES = ("hand", "env", "method", "sim", "rl", "eval", "logger")
 
 
 def _current(cfg: DictConfig | None, key: str) -> str:

@@ -9,12 +9,22 @@ from src.entry import FILE_GROUPS, check_group_overrides, group_options
 
 
 @pytest.mark.parametrize("group", FILE_GROUPS)
-def test_every_group_option_composes(compose, group):
+def test_every_group_option_composes_into_the_typed_settings(compose, group):
+    """Each option of each group composes, and every node with a settings class (src/app/config.py SECTIONS,
+    the terminations, the method's curriculum) matches it key for key: no key unknown, none missing."""
+    from src.app.config import SECTIONS, plain, section
+    from src.app.env import termination_config
+    from src.rl.train import make_curriculum
+
     options = group_options(group)
     assert options, f"conf/{group}/ is empty"
     for option in options:
         cfg = compose(f"{group}={option}")
         assert cfg[group].name == option
+        for key in SECTIONS:
+            section(cfg, key)
+        termination_config(plain(cfg.env), 0.95)
+        make_curriculum(cfg.method, int(cfg.rl.max_epochs), 99)
 
 
 def test_defaults_and_overrides(compose):
@@ -32,42 +42,57 @@ def test_defaults_and_overrides(compose):
     assert cfg.run.dir == "outputs/runs/default/schunk/ketchup-30-230/ours/seed3-rl.num_envs_8192"
 
 
-def test_method_settings_take_precedence_over_env(compose):
-    from src.rl.setup import env_settings
+def env_of(cfg):
+    from src.app.config import plain
 
-    ours = env_settings(compose("method=ours"))
+    return plain(cfg.env)
+
+
+def test_method_presets_compose_into_env(compose):
+    ours = env_of(compose("method=ours"))
     t = ours["terminations"]
     assert (t["early_task"], t["max_object_error"], t["max_keypoint_error"]) == (0.6, 0.0, 0.0)  # reference
     assert ours["virtual_controller"]["kind"] == "pd" and ours["rewards"]["mask_zero_contact"] is True
-    weld = env_settings(compose("method=ours_weld"))  # the former `ours`, a named preset
+    weld = env_of(compose("method=ours_weld"))  # the former `ours`, a named preset
     assert weld["virtual_controller"]["kind"] == "weld" and weld["rewards"]["mask_zero_contact"] is False
     assert (weld["terminations"]["max_object_error"], weld["terminations"]["early_task"]) == (0.05, 0.5)
-    off = env_settings(compose("method=task_aux", "env.terminations.max_keypoint_error=0.1"))["terminations"]
+    off = env_of(compose("method=task_aux", "env.terminations.max_keypoint_error=0.1"))["terminations"]
     assert off["max_keypoint_error"] == 0.1 and off["early_task"] == 0.6
-    objdex = env_settings(compose("method=objdex"))["rewards"]
+    objdex = env_of(compose("method=objdex"))["rewards"]
     assert objdex["weights"]["imitation"] == 0.0 and objdex["task_betas"] == [1.0, 20.0, 5.0]
+    assert env_of(compose("method=kinematic"))["actions"]["mode"] == "kinematic"
+    # a command-line value wins over the method's own (Hydra applies overrides after composition)
+    mine = env_of(compose("method=objdex", "env.rewards.task_betas=[2.0,20.0,5.0]"))["rewards"]
+    assert mine["task_betas"] == [2.0, 20.0, 5.0] and mine["weights"]["imitation"] == 0.0
+    for method in group_options("method"):  # a method holds its name, learn and curriculum, nothing else
+        assert set(compose(f"method={method}").method) == {"name", "learn", "curriculum"}, method
 
 
 def test_every_method_builds_its_settings(compose):
-    from src.rl.setup import env_settings, ppo_config, reward_config, termination_config
+    from src.app.env import ppo_config, reward_config, termination_config
     from src.rl.train import make_curriculum
 
     for method in group_options("method"):
         cfg = compose(f"method={method}")
-        e = env_settings(cfg)
-        reward_config(e), termination_config(e, 0.95), ppo_config(cfg.rl)
+        e = env_of(cfg)
+        reward_config(e), termination_config(e, 0.95), ppo_config(cfg)
         c = make_curriculum(cfg.method, 1000, 99)
         assert (c is None) == (method in ("task_aux", "objdex", "kinematic")), method
 
 
 def test_unknown_settings_are_refused_by_name(compose):
-    from src.rl.setup import env_settings, ppo_config, reward_config
+    from src.app.config import section
+    from src.app.env import ppo_config, reward_config
     from src.settings import SettingsError
 
     with pytest.raises(SettingsError, match="rl.ppo.minibatchez is not a setting"):
-        ppo_config(compose("+rl.ppo.minibatchez=3").rl)
+        ppo_config(compose("+rl.ppo.minibatchez=3"))
     with pytest.raises(SettingsError, match="env.rewards.beta is not a setting"):
-        reward_config(env_settings(compose("+env.rewards.beta=3")))
+        reward_config(env_of(compose("+env.rewards.beta=3")))
+    with pytest.raises(SettingsError, match="sim.scene.support.hight is not a setting"):
+        section(compose("+sim.scene.support.hight=1"), "sim")
+    with pytest.raises(SettingsError, match="retarget.position_weights.tips is missing"):
+        section(compose("~retarget.position_weights.tips"), "retarget")
 
 
 def test_sim_presets_inherit(compose):

@@ -19,9 +19,9 @@ from data_fixtures import (
     write_processed,
 )
 
+from src.app.store import Store
 from src.data.demo import load_demo, object_xml, part_poses
 from src.data.mano import load_mano_model, mano_forward
-from src.data.pipeline import prepare_demo
 
 
 def rot_z(a: float) -> np.ndarray:
@@ -32,7 +32,7 @@ def rot_z(a: float) -> np.ndarray:
 def demo_of(compose, tmp_path):
     def _demo(root, clip="boxy-0-40", *overrides):
         cfg = compose(f"clip={clip}", f"data.root={root}", f"paths.cache={tmp_path / 'cache'}", *overrides)
-        return load_demo(prepare_demo(cfg))
+        return load_demo(Store(cfg).demo().path)
 
     return _demo
 

@@ -7,15 +7,15 @@ import mujoco
 import numpy as np
 from data_fixtures import T, boxy_joints, boxy_state, make_dexmachina
 
+from src.app.store import Store
 from src.data.demo import load_demo, object_xml
-from src.data.pipeline import prepare_demo
 from src.data.rotations import aa_to_quat
 
 
 def test_dexmachina_layout(compose, tmp_path):
     root = make_dexmachina(tmp_path / "arctic")
     cfg = compose("clip=boxy-5-35", f"data.root={root}", f"paths.cache={tmp_path / 'cache'}")
-    demo = load_demo(prepare_demo(cfg))
+    demo = load_demo(Store(cfg).demo().path)
     s = boxy_state()
     assert demo.meta["source"] == "dexmachina" and demo.meta["fps"] == 30.0
     np.testing.assert_allclose(demo["obj_pos"], s["trans_mm"][5:35] / 1000.0, atol=1e-6)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from data_fixtures import T, make_arctic_raw, processed_dict, write_arctic_template, write_object_npy, write_processed
 
-from src.data.pipeline import prepare_demo
+from src.app.store import Store
 from src.errors import StageError
 
 
@@ -23,7 +23,7 @@ def fails(compose, tmp_path):
     def _fails(message, *overrides):
         cfg = compose(f"paths.cache={cache}", *overrides)
         with pytest.raises(StageError, match=message) as e:
-            prepare_demo(cfg)
+            Store(cfg).demo()
         assert "\n" not in str(e.value)
         demo_dir = cache / "demo"
         assert not demo_dir.exists() or not list(demo_dir.iterdir()), "a failed prepare left files behind"

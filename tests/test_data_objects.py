@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import mujoco
@@ -10,7 +11,7 @@ import pytest
 import trimesh
 
 from src.data.meshes import Mesh, cap_holes, is_closed, read_obj, submesh
-from src.data.objects import CoacdParams, ObjectParams, PartMeshes, build_object_asset, convex_decomposition
+from src.data.objects import ObjectParams, PartMeshes, build_object_asset, convex_decomposition
 
 
 def box(lo, hi) -> Mesh:
@@ -26,12 +27,21 @@ def l_shape() -> Mesh:
     return Mesh(np.concatenate([a.vertices, b.vertices]), np.concatenate([a.faces, b.faces + len(a.vertices)]))
 
 
+def configured(density: float = 400.0) -> ObjectParams:
+    """The object parameters of the composed config (conf/config.yaml `data`), at another density."""
+    from src.app.config import section
+    from src.entry import compose
+
+    p = section(compose([]), "data").object_params
+    return dataclasses.replace(p, physics=dataclasses.replace(p.physics, density=density))
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
     cache = tmp_path_factory.mktemp("objcache")
     parts = PartMeshes("widget", bottom=l_shape(), top=box((-0.10, 0.06, -0.05), (0.0, 0.07, 0.05)))
     t0 = time.time()
-    asset = build_object_asset(parts, (0.0, 1.5), ObjectParams(density=400.0), cache)
+    asset = build_object_asset(parts, (0.0, 1.5), configured(), cache)
     return cache, parts, asset, time.time() - t0
 
 
@@ -95,12 +105,12 @@ def test_reused_from_cache_and_coacd_cached(built):
     cache, parts, asset, first = built
     coacd_files = sorted((cache / "coacd").iterdir())
     t0 = time.time()
-    again = build_object_asset(parts, (0.0, 1.5), ObjectParams(density=400.0), cache)
+    again = build_object_asset(parts, (0.0, 1.5), configured(), cache)
     assert again.folder == asset.folder and time.time() - t0 < 0.5
-    other = build_object_asset(parts, (0.0, 2.0), ObjectParams(density=400.0), cache)  # new model, same hulls
+    other = build_object_asset(parts, (0.0, 2.0), configured(), cache)  # new model, same hulls
     assert other.folder != asset.folder and other.hull_counts == asset.hull_counts
     assert sorted((cache / "coacd").iterdir()) == coacd_files
-    hulls = convex_decomposition(cap_holes(parts.bottom), CoacdParams(), cache)
+    hulls = convex_decomposition(cap_holes(parts.bottom), configured().coacd, cache)
     assert len(hulls) == asset.hull_counts[0]
     np.testing.assert_array_equal(other.part_points, asset.part_points)
 

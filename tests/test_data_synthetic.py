@@ -12,9 +12,9 @@ import pytest
 from conftest import last_line
 from scipy.spatial import ConvexHull, cKDTree
 
+from src.app.store import Store
 from src.data.demo import load_demo, object_xml, part_poses
 from src.data.meshes import read_obj
-from src.data.pipeline import prepare_demo
 from src.data.rotations import hinge_quat, quat_mul, quat_to_mat
 from src.data.show import show_demo
 from src.data.synthetic.hand import MIRROR
@@ -40,7 +40,7 @@ def demos(cache):
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         for clip in CLIPS:
             cfg = compose(config_name="config", overrides=[f"clip={clip}", f"paths.cache={cache}"])
-            out[clip] = load_demo(prepare_demo(cfg))
+            out[clip] = load_demo(Store(cfg).demo().path)
     return out
 
 
@@ -191,11 +191,11 @@ def test_lid_follows_the_right_hand(demos):
 
 def test_reuse_and_rebuild(demos, cache, compose):
     cfg = compose("clip=lidbox-0-100", f"paths.cache={cache}")
-    path = prepare_demo(cfg)
+    path = Store(cfg).demo().path
     assert path == demos["lidbox-0-100"].path
     stamp = path.stat().st_mtime_ns
-    assert prepare_demo(cfg) == path and path.stat().st_mtime_ns == stamp
-    other = prepare_demo(compose("clip=lidbox-0-100", f"paths.cache={cache}", "data.surface_points=500"))
+    assert Store(cfg).demo().path == path and path.stat().st_mtime_ns == stamp
+    other = Store(compose("clip=lidbox-0-100", f"paths.cache={cache}", "data.surface_points=500")).demo().path
     assert other != path and load_demo(other)["part_points"].shape == (2, 500, 3)
 
 

@@ -8,9 +8,10 @@ import torch
 from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget, write_box_object
 
 from src import artifacts
+from src.app.config import plain, section
+from src.app.env import first_frame_qpos, reward_config, termination_config
 from src.rl.actions import ActionMap
 from src.rl.env import BimanualEnv
-from src.rl.setup import env_settings, first_frame_qpos, reward_config, termination_config
 from src.rl.task import TaskData
 from src.sim.backends import make_backend
 from src.sim.handmodel import load_hand
@@ -33,7 +34,7 @@ def world(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("env")
     hand = load_hand(cfg.hand)
     obj = write_box_object(tmp / "obj")
-    model, layout = compile_scene(hand, obj, cfg.sim)
+    model, layout = compile_scene(hand, obj, section(cfg, "sim"))
     return {"cfg": cfg, "hand": hand, "obj": obj, "model": model, "layout": layout, "tmp": tmp}
 
 
@@ -47,13 +48,13 @@ def load_clip(world, **traj):
 
 
 def make_env(world, B=8, backend="cpu", **traj):
-    """The environment as `make_env(cfg)` builds it, on the test box and a fabricated demo."""
+    """The environment as `make_env(store)` builds it, on the test box and a fabricated demo."""
     hand, model, cfg = world["hand"], world["model"], world["cfg"]
     demo, ret = load_clip(world, **traj)
     con = artifacts.load(empty_contacts(world["tmp"] / "con.npz", hand, T), "contacts")
     be = make_backend(model, B, backend, substeps=2)
     task = TaskData.from_artifacts(demo, ret, con, hand, 1 / 60, be.device)
-    e = env_settings(cfg)
+    e = plain(cfg.env)
     actions = ActionMap.build(hand, task.q_ref_act, "hybrid", 0.1, 1.0, (0.2, 0.5))
     terms = termination_config(e, SUPPORT_TOP)
     return BimanualEnv(be, world["layout"], hand, task, actions, reward_config(e), terms)

@@ -23,9 +23,9 @@ HANDS = [h if h == FAST_HAND else pytest.param(h, marks=pytest.mark.slow) for h 
 
 def learns(method: str) -> bool:
     """`learn` of conf/method/<method>.yaml, or of the presets it extends (its defaults list)."""
-    c = OmegaConf.load(CONF_DIR / "method" / f"{method}.yaml")
-    if "learn" in c:
-        return bool(c.learn)
+    c = OmegaConf.load(CONF_DIR / "method" / f"{method}.yaml")  # a global-package preset: method.* and env.*
+    if "learn" in c.get("method", {}):
+        return bool(c.method.learn)
     parents = [d for d in c.get("defaults", []) if isinstance(d, str) and d != "_self_"]
     return bool(parents) and learns(parents[-1])
 
@@ -54,26 +54,28 @@ def expected_obs_dim(hand, parts: int) -> int:
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("hand", HANDS)
 def test_every_hand_steps_every_learning_method(hand, method, compose, stage_outputs):
-    from src.rl.setup import env_settings, make_env
+    from src.app.config import plain
+    from src.app.env import make_env
+    from src.app.store import Store
     from src.rl.torchrl_env import TorchRLEnv
     from src.rl.train import apply_curriculum, make_curriculum
     from src.sim.handmodel import load_hand
 
     cfg = compose(f"hand={hand}", f"method={method}", f"paths.outputs={stage_outputs}", "sim=cpu", "device=cpu")
     assert cfg.method.learn
-    env = make_env(cfg, B)
+    env = make_env(Store(cfg), B)
     g = torch.Generator().manual_seed(0)
     apply_curriculum(make_curriculum(cfg.method, int(cfg.rl.max_epochs), env.T - 1), env, 0, g)
 
-    e = env_settings(cfg)
+    e = plain(cfg.env)
     hand_model = load_hand(cfg.hand)
     parts = env.task.probe_points.shape[0]
     assert env.act_dim == 2 * hand_model.sides[0].num_actions
     assert env.obs_dim == expected_obs_dim(hand_model, parts), (env.obs_dim, expected_obs_dim(hand_model, parts))
     w = e["rewards"]["weights"]
     assert env.rewards.weights == w and env.controller == e["virtual_controller"]["kind"]
-    for k, v in (cfg.method.get("rewards") or {}).get("weights", {}).items():
-        assert w[k] == v, k  # the method's own weights reach the environment
+    if method == "objdex":  # the method's own weights (conf/method/objdex.yaml) reach the environment
+        assert w["imitation"] == w["bc"] == w["contact"] == 0.0 and env.rewards.task_betas == (1.0, 20.0, 5.0)
 
     t = e["terminations"]
     ends = {"drop", "unstable"} | ({"early"} if t["early_task"] > 0 else set())

@@ -1,9 +1,12 @@
 """Imports between stages point one way (README, Development).
 
 Layers, lowest first: core (the top-level modules src/*.py) -> data -> sim -> sim.assets (the hand-asset
-tooling) -> retarget -> contact -> rl -> eval, and the entry modules on top. An entry module is src/entry.py,
+tooling) -> retarget -> contact -> rl -> eval -> app (the stages composed: typed settings, the artifact
+store, the environment, the evaluation protocol), and the entry modules on top. An entry module is src/entry.py,
 a `__main__.py`, or a module with `if __name__ == "__main__":`; it may import anything. A library module
-(every other one) may import its own layer and the layers below it, never an entry module. A project import
+(every other one) may import its own layer and the layers below it, never an entry module. An entry module inside a
+stage package (e.g. src/sim/bench.py) imports no higher stage either: what it needs from above comes
+through app (the check in ../shared/checks/architecture.sh reads the layers the same way). A project import
 sits at module level: the only ones inside a function are the lazy imports of heavy optional backends in
 FUNCTION_LEVEL_ALLOWED. No modules import each other at module level, within a layer either.
 
@@ -19,7 +22,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 # (package prefix, layer), longest prefix first; a module outside every prefix but directly in src/ is core
-LAYERS = ("core", "data", "sim", "sim.assets", "retarget", "contact", "rl", "eval")
+LAYERS = ("core", "data", "sim", "sim.assets", "retarget", "contact", "rl", "eval", "app")
 PACKAGES = {
     "src.data": "data",
     "src.sim.assets": "sim.assets",
@@ -28,8 +31,10 @@ PACKAGES = {
     "src.contact": "contact",
     "src.rl": "rl",
     "src.eval": "eval",
+    "src.app": "app",
 }
 ENTRY = "entry"  # above every layer
+STAGES = ("data", "sim", "retarget", "contact", "rl", "eval")  # the stage packages, lowest first
 
 # (file relative to the repository, imported module) -> why the import waits until the function runs
 FUNCTION_LEVEL_ALLOWED = {
@@ -128,9 +133,12 @@ def layer_violations(root: Path, allowed: dict[tuple[str, str], str] = FUNCTION_
         where = f"{imp.path}:{imp.line}: `{imp.text}`"
         if imp.in_function and (imp.path, imp.module) not in allowed:
             out.append(f"{where}: a project import inside a function (move it to module level)")
-        if src in entries:
-            continue
         mine = layer_of(src)
+        if src in entries:
+            home, there = mine.split(".")[0], layer_of(imp.module).split(".")[0]
+            if home in STAGES and there in STAGES and STAGES.index(there) > STAGES.index(home):
+                out.append(f"{where}: entry module of stage {home} imports {imp.module} of the higher stage {there}")
+            continue
         if imp.module in entries:
             out.append(f"{where}: library module ({mine}) imports entry module {imp.module}")
             continue
@@ -230,8 +238,10 @@ def test_the_check_catches_each_kind_of_violation(tmp_path):
     _write(tmp_path, "src/data/poses.py", "from src.eval.metrics import HINGE_AXIS\n")
     _write(tmp_path, "src/data/load.py", "from src.eval import report\n\n\ndef f():\n    from src import errors\n")
     _write(tmp_path, "src/eval/show.py", "import sys\n\nif __name__ == '__main__':\n    from src.eval import report\n")
+    _write(tmp_path, "src/sim/bench.py", "from src.eval import metrics\n\nif __name__ == '__main__':\n    pass\n")
     bad = layer_violations(tmp_path, allowed={})
-    assert len(bad) == 4, "\n".join(bad)
+    assert len(bad) == 5, "\n".join(bad)
+    assert any(b.startswith("src/sim/bench.py:1:") and "higher stage eval" in b for b in bad)
     assert any(b.startswith("src/sim/scene.py:2:") and "higher layer sim.assets" in b for b in bad)
     assert any(b.startswith("src/data/poses.py:1:") and "higher layer eval" in b for b in bad)
     assert any(b.startswith("src/data/load.py:1:") and "imports entry module src.eval.report" in b for b in bad)
@@ -244,5 +254,5 @@ def test_the_check_catches_each_kind_of_violation(tmp_path):
     _write(tmp_path, "src/sim/scene.py", "from src.errors import StageError\nfrom src.sim.assets import urdf\n")
     # an allowance silences its import, and one that matches nothing is reported
     allowed = {("src/data/load.py", "src.errors"): "test", ("src/data/gone.py", "src.errors"): "test"}
-    assert len(layer_violations(tmp_path, allowed)) == 3
+    assert len(layer_violations(tmp_path, allowed)) == 4
     assert stale_allowances(tmp_path, allowed) == ["src/data/gone.py: no function-level import of src.errors any more"]

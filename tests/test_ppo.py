@@ -8,15 +8,15 @@ import dataclasses
 import pytest
 import torch
 
+from src.app.env import ppo_config
 from src.rl.ppo import PPO, RunningNorm
 from src.rl.rollout import collect, make_buffer
-from src.rl.setup import ppo_config
 
 
 @pytest.fixture
 def reference(compose):
     """rl.ppo as users run it."""
-    return ppo_config(compose().rl)
+    return ppo_config(compose())
 
 
 class PointReach:

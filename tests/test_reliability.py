@@ -185,8 +185,8 @@ def test_checks_cover_method_settings_only_where_present(compose):
     from src.config_checks import ConfigValueError, check
 
     check(compose("method=objdex"))  # no curriculum gains: nothing to check there
-    with pytest.raises(ConfigValueError, match=r"method.rewards.task_betas.0: expected a finite number"):
-        check(compose("method=objdex", "method.rewards.task_betas=[.inf,20.0,5.0]"))
+    with pytest.raises(ConfigValueError, match=r"env.rewards.task_betas.0: expected a finite number"):
+        check(compose("method=objdex", "env.rewards.task_betas=[.inf,20.0,5.0]"))
 
 
 HELP = ["src.rl.train", "src.eval.evaluate", "src.retarget.show", "src.retarget.bench", "src.sim.hands"]
@@ -231,7 +231,7 @@ def test_whole_config_flag_is_not_taken_for_a_positional_argument(entry):
 def test_emptied_object_hull_is_reported_and_rebuilt(compose, outputs, tmp_path, caplog):
     import shutil
 
-    from src.data.pipeline import prepare_demo
+    from src.app.store import Store
 
     cache = tmp_path / "cache"
     shutil.copytree(outputs / "cache", cache)
@@ -239,7 +239,7 @@ def test_emptied_object_hull_is_reported_and_rebuilt(compose, outputs, tmp_path,
     (hull,) = cache.glob("objects/lidbox-*/top_hull0.obj")
     hull.write_text("")
     with caplog.at_level(logging.WARNING):
-        prepare_demo(cfg)
+        Store(cfg).demo()
     assert f"{hull.parent} is unusable (top_hull0.obj is missing or empty)" in caplog.text
     assert hull.stat().st_size > 0
 
@@ -257,32 +257,36 @@ def test_corrupt_cached_artifact_is_reported(tmp_path, caplog):
 def test_corrupt_coacd_cache_entry_is_reported_and_recomputed(tmp_path, caplog):
     import trimesh
 
+    from src.app.config import section
     from src.data.meshes import Mesh
-    from src.data.objects import CoacdParams, convex_decomposition
+    from src.data.objects import convex_decomposition
+    from src.entry import compose
 
     t = trimesh.creation.box(extents=(0.1, 0.05, 0.02))
     mesh = Mesh(t.vertices, t.faces)
-    first = convex_decomposition(mesh, CoacdParams(), tmp_path)
+    params = section(compose([]), "data").coacd
+    first = convex_decomposition(mesh, params, tmp_path)
     (entry,) = (tmp_path / "coacd").glob("*.npz")
     entry.write_bytes(b"\0" * 10)
     with caplog.at_level(logging.WARNING, logger="data.objects"):
-        again = convex_decomposition(mesh, CoacdParams(), tmp_path)
+        again = convex_decomposition(mesh, params, tmp_path)
     assert f"cached CoACD hulls {entry} are unusable" in caplog.text and len(again) == len(first)
     assert entry.stat().st_size > 10
 
 
 def test_data_root_is_said_to_be_ignored_for_synthetic_clips(compose, caplog, tmp_path):
+    from src.app.config import section
     from src.data.pipeline import clip_of, resolve_format
 
     cfg = compose("clip=lidbox-0-100", f"data.root={tmp_path}")
     with caplog.at_level(logging.WARNING, logger="data.prepare"):
-        assert resolve_format(cfg.data, clip_of(cfg)) == "synthetic"
+        assert resolve_format(section(cfg, "data"), clip_of(cfg.clip)) == "synthetic"
     assert f"data.root={tmp_path} is ignored" in caplog.text
 
 
 def test_retarget_bench_reads_the_hands_source_variable(compose, tmp_path, monkeypatch):
+    from src.app.config import plain as _plain
     from src.retarget.bench import _dex_config
-    from src.retarget.pipeline import _plain
     from src.sim.handmodel import load_hand
 
     cfg = compose("hand=inspire")

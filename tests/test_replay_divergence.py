@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from fabricate import write_box_object
 
+from src.app.config import section
 from src.entry import compose
 from src.errors import StageError
-from src.retarget.replay import ReplaySettings, replay
+from src.retarget.replay import replay
 from src.sim.handmodel import load_hand
 from src.sim.world import compile_scene
 
@@ -17,7 +18,7 @@ from src.sim.world import compile_scene
 def scene(tmp_path_factory):
     cfg = compose([])
     hand = load_hand(cfg.hand)
-    model, layout = compile_scene(hand, write_box_object(tmp_path_factory.mktemp("obj") / "obj"), cfg.sim)
+    model, layout = compile_scene(hand, write_box_object(tmp_path_factory.mktemp("obj") / "obj"), section(cfg, "sim"))
     return hand, model, layout
 
 
@@ -32,7 +33,7 @@ def clip(model, layout, T=6):
 def test_a_stable_replay_returns_finite_joints(scene):
     hand, model, layout = scene
     q, obj = clip(model, layout)
-    out, _ = replay(hand, model, layout, q, obj, ReplaySettings(steps=5, backend="cpu"))
+    out, _ = replay(hand, model, layout, q, obj, 5, "cpu")
     assert out.shape == q.shape and np.isfinite(out).all()
 
 
@@ -43,6 +44,6 @@ def test_a_diverging_replay_fails_and_names_the_frames(scene):
     model.opt.timestep = 10.0  # s: no integrator is stable here
     try:
         with pytest.raises(StageError, match=r"retarget replay diverged in \d+ of 6 frames \(.*2.*3"):
-            replay(hand, model, layout, q, obj, ReplaySettings(steps=5, backend="cpu"))
+            replay(hand, model, layout, q, obj, 5, "cpu")
     finally:
         model.opt.timestep = 1 / 120

@@ -25,7 +25,7 @@ def demos(synthetic_cache):
     """The two synthetic clips' demo artifacts, prepared once for the session (a few seconds each)."""
     from hydra import compose, initialize_config_dir
 
-    from src.data.pipeline import prepare_demo
+    from src.app.store import Store
     from src.entry import CONF_DIR
 
     cache = synthetic_cache
@@ -33,7 +33,7 @@ def demos(synthetic_cache):
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         for clip in ("lidbox-0-100", "lidbox-0-300"):
             cfg = compose(config_name="config", overrides=[f"clip={clip}", f"paths.cache={cache}"])
-            out[clip] = artifacts.load(prepare_demo(cfg), "demo")
+            out[clip] = artifacts.load(Store(cfg).demo().path, "demo")
     return cache, out
 
 

@@ -4,6 +4,8 @@ pytorch-kinematics."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -13,11 +15,20 @@ from omegaconf import OmegaConf
 
 from src.retarget import wrist as W
 from src.retarget.fk import HandKinematics, build_chain
-from src.retarget.kinematic import RetargetSettings, SideProblem, initial_guess
+from src.retarget.kinematic import SideProblem, initial_guess
+from src.retarget.settings import JointGroups, RetargetSettings
 from src.retarget.solver import levenberg_marquardt
 from src.sim.handmodel import REPO, load_hand
 
 HANDS = ("allegro", "schunk", "inspire", "xhand", "ability", "dexrobot")
+
+
+def configured(**changes) -> RetargetSettings:
+    """The `retarget` settings of the composed config (conf/config.yaml), with `changes`."""
+    from src.app.config import section
+    from src.entry import compose
+
+    return dataclasses.replace(section(compose([]), "retarget"), **changes)
 
 
 def hand_of(name: str):
@@ -79,7 +90,9 @@ def test_mimic_hand_reaches_reachable_targets_and_keeps_couplings(name):
     lo, hi = sm.act_lower[fin], sm.act_upper[fin]
     x_true[:, fin] = lo + (hi - lo) * rng.uniform(0.2, 0.8, (6, fin.sum()))
     joints = _robot_demo(sm, hand.retarget.scaling, x_true)
-    s = RetargetSettings(wrist_weight=0.0, tip_weight=0.0, iterations=60, tol=1e-12, prior=(0.0, 0.0, 0.0))
+    base = configured()
+    weights = dataclasses.replace(base.position_weights, wrist=0.0, tips=0.0)
+    s = configured(position_weights=weights, iterations=60, tol=1e-12, prior=JointGroups(0.0, 0.0, 0.0))
     prob = SideProblem.build(sm, joints, hand.retarget.scaling, s)
     x0 = x_true.copy()
     x0[:, fin] = 0.5 * (lo + hi)  # fingers start mid-range, the wrist where it was
@@ -114,7 +127,7 @@ def test_batched_optimum_equals_per_frame_solve(tmp_path):
     sm = hand.left
     frames = [0, 7, 13, 19]
     joints, wq = demo["left/joints"][frames], demo["left/wrist_quat"][frames]
-    s = RetargetSettings(smooth=(0.0, 0.0, 0.0), iterations=200, tol=1e-12)
+    s = configured(smooth=JointGroups(0.0, 0.0, 0.0), iterations=200, tol=1e-12)
     prob = SideProblem.build(sm, joints, hand.retarget.scaling, s)
     x0, _ = initial_guess(prob, joints, wq)
     lo, hi = torch.as_tensor(sm.act_lower), torch.as_tensor(sm.act_upper)
@@ -198,14 +211,12 @@ def synthetic_cfg(stage_outputs):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", HANDS)
 def test_stage_on_synthetic_clip(name, synthetic_cfg):
-    from src.artifacts import load
-    from src.contact.pipeline import ensure_contacts
-    from src.retarget.pipeline import ensure_retarget
+    from src.app.store import Store
 
     cfg = synthetic_cfg(name)
-    ret = load(ensure_retarget(cfg), "retarget")
-    con = load(ensure_contacts(cfg), "contacts")
-    assert ensure_retarget(cfg) == ret.path  # current: reused, same path
+    store = Store(cfg)
+    ret, con = store.retarget(), store.contacts()
+    assert Store(cfg).retarget().path == ret.path  # current: reused, same path
     hand = load_hand(cfg.hand)
     T = ret["left/qpos"].shape[0]
     for sm in hand.sides:

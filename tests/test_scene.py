@@ -8,6 +8,7 @@ import pytest
 from conftest import ROOT
 from omegaconf import OmegaConf
 
+from src.app.config import section
 from src.sim.handmodel import load_hand
 from src.sim.scene import Scene, build_scene
 
@@ -41,7 +42,7 @@ def stand_in(tmp_path):
 
 
 def sim_cfg(compose, *overrides: str):
-    return compose("sim=cpu", "sim.scene.object_pos=[0,-0.08,0.95]", *overrides).sim
+    return section(compose("sim=cpu", "sim.scene.object_pos=[0,-0.08,0.95]", *overrides), "sim")
 
 
 def hand_of(name: str):

@@ -1,5 +1,8 @@
+# @package _global_
 # No learning: replay the retargeted joints as PD targets; evaluated like every other method.
-name: kinematic
-learn: false
-curriculum: {type: none}
-actions: {mode: kinematic}
+method:
+  name: kinematic
+  learn: false
+  curriculum: {type: none}
+env:
+  actions: {mode: kinematic}

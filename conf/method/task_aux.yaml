@@ -1,4 +1,6 @@
+# @package _global_
 # Task + auxiliary rewards and hybrid actions, no curriculum: the object is free from the start.
-name: task_aux
-learn: true
-curriculum: {type: none}
+method:
+  name: task_aux
+  learn: true
+  curriculum: {type: none}

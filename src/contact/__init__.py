@@ -1,4 +1,5 @@
 """Stage `contact`: demonstrated hand-object contacts mapped onto robot collision links.
 
-Library entry: `ensure_contacts(cfg) -> Path` in src/contact/pipeline.py; the algorithm is in approx.py.
+Library: `provenance` and `build` in src/contact/pipeline.py (the artifact store, src/app/store.py, calls
+them); the algorithm is in approx.py.
 """

@@ -4,13 +4,13 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from src.contact.pipeline import ensure_contacts
+from src.app.store import Store
 from src.entry import stage_main
 
 
 @stage_main("contact", "approximate demonstrated contacts and assign them to robot collision links")
 def main(cfg: DictConfig) -> Path:
-    return ensure_contacts(cfg)
+    return Store(cfg).contacts().path
 
 
 if __name__ == "__main__":

@@ -1,35 +1,25 @@
-"""The contact stage end to end: demo + retarget artifact in, `contacts` artifact out.
+"""The contact stage: demo + retarget artifact in, the `contacts` artifact's arrays out.
 
-`ensure_contacts(cfg)` reuses `<paths.cache>/contacts/<hand>/<clip>-<key>.npz` when its provenance (the
-contact settings, the demo's and the retarget artifact's keys) is current, else rebuilds it.
+`provenance` names what it depends on (the contact settings, the demo's and the retarget artifact's keys)
+and `build` makes it; the artifact store (`src.app.store`) decides where it lives and when it is rebuilt.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import torch
-from omegaconf import DictConfig
 
-from src import artifacts
 from src.artifacts import SIDES, Artifact, Provenance
 from src.contact import approx as A
-from src.data.demo import pose_parts
+from src.data.demo import posed_parts
 from src.errors import StageError
-from src.retarget.pipeline import _plain, artifact_path, clip_name, demo_path, ensure_retarget
 
 log = logging.getLogger("contact")
-
-
-def posed_parts(demo: Artifact) -> np.ndarray:
-    """(T, N, P, 3) world surface points of both parts at every frame (src.data.demo.pose_parts)."""
-    f = lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float64)  # noqa: E731
-    pts = pose_parts(f(demo["obj_pos"]), f(demo["obj_quat"]), f(demo["obj_hinge"]), f(demo["part_points"]))
-    return pts.numpy()
 
 
 def raw_contacts(demo: Artifact, side: str, gamma: float, max_points: int) -> tuple[list, str]:
@@ -48,8 +38,24 @@ def raw_contacts(demo: Artifact, side: str, gamma: float, max_points: int) -> tu
     return [A.frame_contacts_from_verts(parts[t], verts[t], gamma, max_points) for t in range(T)], "hand surface"
 
 
-def build(cfg: DictConfig, demo: Artifact, retarget: Artifact) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-    gamma, max_points = float(cfg.contact.gamma), int(cfg.contact.max_points)
+@dataclass(frozen=True)
+class ContactSettings:
+    """`contact` (conf/config.yaml holds the values)."""
+
+    gamma: float  # m, an object surface point this close to the hand surface is in contact
+    max_points: int  # N_c, contact points kept per frame and hand
+
+
+def provenance(settings: ContactSettings, demo: Artifact, retarget: Artifact) -> Provenance:
+    return Provenance(
+        "contact", {"contact": dataclasses.asdict(settings)}, {"demo": demo.key, "retarget": retarget.key}
+    )
+
+
+def build(
+    settings: ContactSettings, demo: Artifact, retarget: Artifact
+) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    gamma, max_points = settings.gamma, settings.max_points
     t0 = time.perf_counter()
     arrays, meta = {}, {"counts": {}, "source": {}, "links": {}}
     for side in SIDES:
@@ -69,17 +75,8 @@ def build(cfg: DictConfig, demo: Artifact, retarget: Artifact) -> tuple[dict[str
     return arrays, meta
 
 
-def ensure_contacts(cfg: DictConfig) -> Path:
-    """The path of a current `contacts` artifact for (cfg.hand, cfg.clip), built (with its inputs) if needed."""
-    retarget = artifacts.load(ensure_retarget(cfg), "retarget")
-    demo = artifacts.load(demo_path(cfg), "demo")
-    prov = Provenance("contact", {"contact": _plain(cfg.contact)}, {"demo": demo.key, "retarget": retarget.key})
-    path = artifact_path(cfg, "contacts", str(cfg.hand.name), clip_name(cfg, demo), prov.key)
-    if artifacts.load_if_current(path, "contacts", prov.key) is not None:
-        log.info("contacts %s are current", path)
-        return path
-    arrays, meta = build(cfg, demo, retarget)
-    artifacts.save(path, "contacts", arrays, prov, meta)
+def report(meta: dict[str, Any]) -> None:
+    """Log the figures the stage reports."""
     for side in SIDES:
         c = meta["counts"][side]
         log.info(
@@ -92,4 +89,3 @@ def ensure_contacts(cfg: DictConfig) -> Path:
             *c["valid_pairs_per_part_mean"],
         )
     log.info("contacts in %.2f s", meta["seconds"])
-    return path

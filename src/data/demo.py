@@ -106,3 +106,10 @@ def pose_parts(
     q_parts = torch.stack((obj_quat, q_top), dim=-2)  # (..., N, 4)
     pts = quat.rotate(q_parts[..., None, :], part_points)  # (..., N, P, 3)
     return pts + obj_pos[..., None, None, :]
+
+
+def posed_parts(demo: artifacts.Artifact) -> np.ndarray:
+    """(T, N, P, 3) world surface points of both parts at every frame (`pose_parts`)."""
+    f = lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float64)  # noqa: E731
+    pts = pose_parts(f(demo["obj_pos"]), f(demo["obj_quat"]), f(demo["obj_hinge"]), f(demo["part_points"]))
+    return pts.numpy()

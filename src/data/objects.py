@@ -29,7 +29,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree
@@ -51,19 +51,19 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 
 @dataclass(frozen=True)
 class CoacdParams:
-    """CoACD settings (see conf/config.yaml `data.coacd`); chosen to finish in seconds on 2 cores."""
+    """`data.coacd` (conf/config.yaml holds the values): CoACD settings, chosen to finish in seconds on 2 cores."""
 
-    threshold: float = 0.08
-    max_convex_hull: int = 12
-    max_ch_vertex: int = 48
-    preprocess_mode: str = "auto"
-    preprocess_resolution: int = 30
-    resolution: int = 1000
-    mcts_nodes: int = 12
-    mcts_iterations: int = 60
-    mcts_max_depth: int = 2
-    seed: int = 0
-    timeout_s: float = 180.0
+    threshold: float
+    max_convex_hull: int
+    max_ch_vertex: int
+    preprocess_mode: str
+    preprocess_resolution: int
+    resolution: int
+    mcts_nodes: int
+    mcts_iterations: int
+    mcts_max_depth: int
+    seed: int
+    timeout_s: float
 
     def run_kwargs(self) -> dict[str, Any]:
         kw = dataclasses.asdict(self)
@@ -72,32 +72,24 @@ class CoacdParams:
 
 
 @dataclass(frozen=True)
+class ObjectPhysics:
+    """`data.object`: physics of a generated object model."""
+
+    density: float  # kg/m^3
+    min_part_mass: float  # kg
+    friction: float
+    hinge_damping: float  # N m s / rad
+    hinge_armature: float  # kg m^2
+
+
+@dataclass(frozen=True)
 class ObjectParams:
-    """Physical and sampling parameters of a generated object model (conf `data.*`)."""
+    """What a generated object model depends on besides its meshes (from conf `data`)."""
 
-    density: float = 500.0
-    min_part_mass: float = 0.005
-    friction: float = 1.0
-    hinge_damping: float = 0.02
-    hinge_armature: float = 0.001
-    surface_points: int = 800
-    seed: int = 0
-    coacd: CoacdParams = field(default_factory=CoacdParams)
-
-    @classmethod
-    def from_cfg(cls, data: Any) -> ObjectParams:
-        """Build from the `data` config node (a DictConfig or a plain dict)."""
-        o, c = data["object"], data["coacd"]
-        return cls(
-            density=float(o["density"]),
-            min_part_mass=float(o["min_part_mass"]),
-            friction=float(o["friction"]),
-            hinge_damping=float(o["hinge_damping"]),
-            hinge_armature=float(o["hinge_armature"]),
-            surface_points=int(data["surface_points"]),
-            seed=int(data["seed"]),
-            coacd=CoacdParams(**{k: c[k] for k in dataclasses.asdict(CoacdParams())}),
-        )
+    physics: ObjectPhysics
+    coacd: CoacdParams
+    surface_points: int  # P per part
+    seed: int  # of the surface point sampling
 
 
 @dataclass(frozen=True)
@@ -292,7 +284,7 @@ def _fmt(a: Any) -> str:
 
 # ------------------------------------------------------------------------------------------------- MJCF
 def _part_xml(part: str, hulls: list[Mesh], params: ObjectParams, ine: Inertial, indent: str) -> list[str]:
-    fr = f"{params.friction:g} 0.005 0.0001"
+    fr = f"{params.physics.friction:g} 0.005 0.0001"
     lines = [indent + _inertial_xml(ine)]
     for i in range(len(hulls)):
         lines.append(
@@ -328,7 +320,7 @@ def object_mjcf(
         *_part_xml("bottom", hulls["bottom"], params, inertials["bottom"], "      "),
         '      <body name="top" pos="0 0 0">',
         f'        <joint name="hinge" type="hinge" axis="0 0 -1" range="{lo:.6g} {hi:.6g}" '
-        f'damping="{params.hinge_damping:g}" armature="{params.hinge_armature:g}"/>',
+        f'damping="{params.physics.hinge_damping:g}" armature="{params.physics.hinge_armature:g}"/>',
         *_part_xml("top", hulls["top"], params, inertials["top"], "        "),
         "      </body>",
         "    </body>",
@@ -371,7 +363,7 @@ def _write_folder(
     inertials = {}
     for p in PART_NAMES:
         try:
-            inertials[p] = part_inertial(parts.part(p), hulls[p], params.density, params.min_part_mass)
+            inertials[p] = part_inertial(parts.part(p), hulls[p], params.physics.density, params.physics.min_part_mass)
         except ValueError as e:
             raise StageError(f"object '{parts.name}': mass of the {p} part: {e} ({', '.join(parts.source)})") from None
     for p in PART_NAMES:

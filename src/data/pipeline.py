@@ -1,33 +1,30 @@
-"""The data stage end to end: a clip's source in, the `demo` artifact out (`python -m src.data.prepare`).
+"""The data stage: a clip's source in, the `demo` artifact's arrays out (`python -m src.data.prepare`).
 
-`prepare_demo(cfg)` is the library function other stages call. It picks the source format
-(`data.format`, auto: synthetic for the built-in objects, else detected under `data.root`), reads the whole
-sequence, slices the clip, optionally resamples it to the control rate (`data.playback: realtime`), builds
-the articulated object model, and writes `<paths.cache>/demo/<clip>-<format>-<key>.npz`. The key is the
-provenance hash of the clip, the data settings and the source files' identity, so a second call with the
-same configuration reuses the file and a changed configuration rebuilds it.
+`demo_request` picks the source format (`data.format`, auto: synthetic for the built-in objects, else
+detected under `data.root`), locates the files and makes the provenance: the clip, the data settings and
+the source files' identity. `build_demo` reads the whole sequence, slices the clip, optionally resamples it
+to the control rate (`data.playback: realtime`) and builds the articulated object model. Where the artifact
+lives and whether it is current is the artifact store's business (`src.app.store`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import os
-import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
 
-from src import artifacts
 from src.artifacts import Provenance
 from src.data import arctic, dexmachina
 from src.data.clips import SYNTHETIC_OBJECTS, Clip, parse_clip
-from src.data.demo import object_xml
-from src.data.objects import ObjectParams, build_object_asset, check_object_asset
+from src.data.objects import build_object_asset
 from src.data.sequence import SIDES, SourceSequence, hinge_range, resample, slice_clip
+from src.data.settings import DataSettings
 from src.data.synthetic import FPS as SYNTHETIC_FPS
 from src.data.synthetic import ensure_synthetic, synthetic_info, synthetic_key
 from src.errors import StageError
@@ -54,16 +51,15 @@ class Source:
     read: Callable[[], SourceSequence]
 
 
-def _plain(node: Any) -> Any:
-    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+def _value(v: Any) -> Any:
+    return dataclasses.asdict(v) if dataclasses.is_dataclass(v) else v
 
 
-def clip_of(cfg: DictConfig) -> Clip:
-    """The clip selected by the `clip` config group (its name omits subject and use, so read the fields)."""
-    c = cfg.clip
+def clip_of(c: Mapping[str, Any]) -> Clip:
+    """The clip of the `clip` config node (its name omits subject and use, so read the fields)."""
     try:
-        clip = parse_clip(f"{c.obj}-{c.start}-{c.end}-{c.subject}-{c.use}")
-    except (ValueError, AttributeError) as e:
+        clip = parse_clip(f"{c['obj']}-{c['start']}-{c['end']}-{c['subject']}-{c['use']}")
+    except (ValueError, KeyError) as e:
         raise StageError(f"clip: {e}") from None
     return clip
 
@@ -93,7 +89,7 @@ def detect_format(root: Path, clip: Clip, processed_dir: str | None) -> str:
     )
 
 
-def resolve_format(data: DictConfig, clip: Clip) -> str:
+def resolve_format(data: DataSettings, clip: Clip) -> str:
     fmt = str(data.format)
     if fmt not in ("auto", *FORMATS):
         raise StageError(f"data.format: unknown format '{fmt}'; valid: auto, {', '.join(FORMATS)}")
@@ -115,13 +111,13 @@ def resolve_format(data: DictConfig, clip: Clip) -> str:
     return detect_format(Path(str(data.root)), clip, data.processed_dir)
 
 
-def _root(data: DictConfig) -> Path:
+def _root(data: DataSettings) -> Path:
     if data.root is None:
         raise StageError(f"data.root: needed for data.format={data.format}")
     return Path(str(data.root))
 
 
-def open_source(data: DictConfig, clip: Clip, fmt: str, cache: Path) -> Source:
+def open_source(data: DataSettings, clip: Clip, fmt: str, cache: Path) -> Source:
     """Locate the files of the clip (cheap, with clear errors) without reading them."""
     if fmt == "synthetic":
         if clip.subject != "s01" or clip.use != "u01":
@@ -129,7 +125,7 @@ def open_source(data: DictConfig, clip: Clip, fmt: str, cache: Path) -> Source:
                 f"clip {clip.full_name}: synthetic object '{clip.obj}' has one sequence, s01/u01 "
                 f"(got {clip.subject}/{clip.use})"
             )
-        syn_cfg, seed = _plain(data.synthetic), int(data.seed)
+        syn_cfg, seed = dataclasses.asdict(data.synthetic), data.seed
 
         def read_synthetic() -> SourceSequence:
             folder = ensure_synthetic(clip.obj, seed, syn_cfg, cache)
@@ -148,27 +144,32 @@ def open_source(data: DictConfig, clip: Clip, fmt: str, cache: Path) -> Source:
     return Source(fmt, {k: _stat(v) for k, v in files.items()}, lambda: arctic.read(files, clip, fmt))
 
 
-def control_dt(cfg: DictConfig) -> float:
-    return float(cfg.sim.timestep) * int(cfg.sim.substeps)
-
-
-def provenance(cfg: DictConfig, clip: Clip, source: Source) -> Provenance:
-    data = cfg.data
+def provenance(data: DataSettings, clip: Clip, source: Source, control_dt: float) -> Provenance:
     keys = SHARED_KEYS + SOURCE_KEYS[source.fmt]
     config = {
         "clip": clip.to_dict(),
-        "data": {k: _plain(data[k]) for k in keys},
+        "data": {k: _value(getattr(data, k)) for k in keys},
         "format": source.fmt,
         "source": source.identity,
         "version": DATA_VERSION,
     }
     if data.playback == "realtime":
-        config["control_dt"] = control_dt(cfg)
+        config["control_dt"] = control_dt
     return Provenance(stage="data", config=config, inputs={})
 
 
-def demo_path(cfg: DictConfig, clip: Clip, fmt: str, key: str) -> Path:
-    return Path(str(cfg.paths.cache)) / "demo" / f"{clip.full_name}-{fmt}-{key}.npz"
+@dataclass
+class DemoRequest:
+    """A clip's demo as the config asks for it: the clip, its located source and the provenance."""
+
+    clip: Clip
+    source: Source
+    provenance: Provenance
+
+    @property
+    def name(self) -> str:
+        """The artifact's file name stem, before its key: `<clip>-<format>`."""
+        return f"{self.clip.full_name}-{self.source.fmt}"
 
 
 def _arrays(seq: SourceSequence, part_points: np.ndarray) -> dict[str, np.ndarray]:
@@ -203,15 +204,19 @@ def _synthetic_meta(info: dict[str, Any], clip: Clip) -> dict[str, Any]:
     return {"held": held, "params": info["params"], "seed": info["seed"]}
 
 
-def build_demo(cfg: DictConfig, clip: Clip, source: Source, path: Path, prov: Provenance) -> Path:
-    data = cfg.data
+def build_demo(
+    data: DataSettings, req: DemoRequest, path: Path, cache: Path, control_dt: float
+) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """The demo's arrays and meta (`path`, where it will be written, anchors the object model's relative path;
+    `cache` holds the object models; `control_dt` is the environment's step, for realtime playback)."""
+    clip, source = req.clip, req.source
     full = source.read()
-    limits = hinge_range(full.obj_hinge, float(data.hinge_margin))
+    limits = hinge_range(full.obj_hinge, data.hinge_margin)
     seq = slice_clip(full, clip)
     source_fps = seq.fps
     if data.playback == "realtime":
-        seq = resample(seq, 1.0 / control_dt(cfg))
-    asset = build_object_asset(full.parts, limits, ObjectParams.from_cfg(data), Path(str(cfg.paths.cache)))
+        seq = resample(seq, 1.0 / control_dt)
+    asset = build_object_asset(full.parts, limits, data.object_params, cache)
     meta = {
         "clip": clip.full_name,
         "clip_name": clip.name,
@@ -222,8 +227,8 @@ def build_demo(cfg: DictConfig, clip: Clip, source: Source, path: Path, prov: Pr
         "sequence_frames": full.num_frames,
         "fps": seq.fps,
         "source_fps": source_fps,
-        "playback": str(data.playback),
-        "control_dt": control_dt(cfg),
+        "playback": data.playback,
+        "control_dt": control_dt,
         "object_asset": os.path.relpath(asset.folder.resolve(), path.parent.resolve()),  # portable cache
         "hinge_range": list(asset.hinge_range),
         "part_names": list(asset.part_names),
@@ -240,28 +245,13 @@ def build_demo(cfg: DictConfig, clip: Clip, source: Source, path: Path, prov: Pr
     }
     if full.source == "synthetic":
         meta["synthetic"] = _synthetic_meta(full.meta, clip)
-    artifacts.save(path, "demo", _arrays(seq, asset.part_points), prov, meta)
-    return path
+    return _arrays(seq, asset.part_points), meta
 
 
-def prepare_demo(cfg: DictConfig) -> Path:
-    """The path of the (current) demo artifact of `cfg.clip`, building it if missing or stale."""
-    clip = clip_of(cfg)
-    if str(cfg.data.playback) not in PLAYBACKS:
-        raise StageError(f"data.playback: unknown mode '{cfg.data.playback}'; valid: {', '.join(PLAYBACKS)}")
-    fmt = resolve_format(cfg.data, clip)
-    cache = Path(str(cfg.paths.cache))
-    source = open_source(cfg.data, clip, fmt, cache)
-    prov = provenance(cfg, clip, source)
-    path = demo_path(cfg, clip, fmt, prov.key)
-    art = artifacts.load_if_current(path, "demo", prov.key)
-    if art is not None:
-        problem = check_object_asset(object_xml(art).parent)
-        if problem is None:
-            log.info("demo %s is current", path)
-            return path
-        log.warning("demo %s: its object model %s is unusable (%s); rebuilding", path, object_xml(art).parent, problem)
-    t0 = time.time()
-    build_demo(cfg, clip, source, path, prov)
-    log.info("demo %s written in %.1f s", path, time.time() - t0)
-    return path
+def demo_request(data: DataSettings, clip: Clip, cache: Path, control_dt: float) -> DemoRequest:
+    """Check the data settings and locate the clip's source (cheap: nothing is read)."""
+    if data.playback not in PLAYBACKS:
+        raise StageError(f"data.playback: unknown mode '{data.playback}'; valid: {', '.join(PLAYBACKS)}")
+    fmt = resolve_format(data, clip)
+    source = open_source(data, clip, fmt, cache)
+    return DemoRequest(clip, source, provenance(data, clip, source, control_dt))

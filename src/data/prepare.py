@@ -1,4 +1,4 @@
-"""Entry `python -m src.data.prepare clip=<clip>`: write the demo artifact of a clip (src/data/pipeline.py)."""
+"""Entry `python -m src.data.prepare clip=<clip>`: write the demo artifact of a clip (src/app/store.py)."""
 
 from __future__ import annotations
 
@@ -6,13 +6,13 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from src.data.pipeline import prepare_demo
+from src.app.store import Store
 from src.entry import stage_main
 
 
 @stage_main("prepare", "write the demo artifact of a clip (ARCTIC, DexMachina-processed or synthetic)")
 def main(cfg: DictConfig) -> Path:
-    return prepare_demo(cfg)
+    return Store(cfg).demo().path
 
 
 if __name__ == "__main__":

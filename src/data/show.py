@@ -18,9 +18,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
+from src.app.store import Store  # noqa: E402
 from src.artifacts import Artifact  # noqa: E402
 from src.data.demo import FINGER_CHAINS, load_demo, part_points_world  # noqa: E402
-from src.data.pipeline import clip_of, prepare_demo  # noqa: E402
+from src.data.pipeline import clip_of  # noqa: E402
 from src.entry import stage_main  # noqa: E402
 
 PART_COLOURS = ("#e08a2e", "#3a78c2")
@@ -94,8 +95,8 @@ def render(demo: Artifact, out: str | os.PathLike, frames: list[int] | None = No
 
 
 def show_demo(cfg: DictConfig) -> Path:
-    path = prepare_demo(cfg)
-    clip = clip_of(cfg)
+    path = Store(cfg).demo().path
+    clip = clip_of(cfg.clip)
     return render(load_demo(path), Path(str(cfg.paths.outputs)) / "figures" / f"demo-{clip.name}.png")
 
 

@@ -26,8 +26,8 @@ import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from src import artifacts
+from src.app.store import Store
 from src.artifacts import ArtifactError, atomic_file
-from src.data.pipeline import prepare_demo
 from src.entry import stage_main
 from src.errors import StageError
 from src.eval import summary
@@ -94,7 +94,7 @@ class Floors:
         cfg.clip = run_cfg.clip
         cfg.data = OmegaConf.merge(cfg.data, run_cfg.data)
         key = artifacts.canonical_json({"clip": str(cfg.clip.name), "data": OmegaConf.to_container(cfg.data)})
-        demo = artifacts.load(prepare_demo(cfg), "demo")
+        demo = Store(cfg).demo()
         obj = np.concatenate((demo["obj_pos"], demo["obj_quat"], demo["obj_hinge"][:, None]), axis=-1)
         target = art["target"]
         if obj.shape != target.shape or not np.allclose(obj, target, atol=1e-4):

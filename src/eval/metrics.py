@@ -58,7 +58,7 @@ def static_floor(target: torch.Tensor, part_points: torch.Tensor, tau_max: float
     """The clip's floor: ADD-AUC of the object held at its first demonstrated state for all T frames.
 
     target (T, 8) demonstrated object states (pos, quat wxyz, hinge), part_points (N, P, 3). Scored as an
-    evaluation is (`src.eval.rollout.score`), with every frame alive. A simulated object left on its support
+    evaluation is (`src.app.evaluation.score`), with every frame alive. A simulated object left on its support
     settles by a fraction of a millimetre, so such a rollout scores slightly below this."""
     held = target[:1].expand_as(target)
     alive = torch.ones(target.shape[0], dtype=torch.bool, device=target.device)

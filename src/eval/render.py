@@ -36,15 +36,16 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
-from src import artifacts, quat  # noqa: E402
+from src import quat  # noqa: E402
+from src.app.config import section  # noqa: E402
+from src.app.env import make_env  # noqa: E402
+from src.app.evaluation import evaluation_mode, load_policy  # noqa: E402
+from src.app.store import Store  # noqa: E402
 from src.data.demo import HINGE_AXIS  # noqa: E402
 from src.data.demo import object_xml as demo_object_xml  # noqa: E402
-from src.data.pipeline import prepare_demo  # noqa: E402
 from src.entry import stage_main  # noqa: E402
 from src.errors import StageError  # noqa: E402
-from src.eval.evaluate import load_policy, resolve_target  # noqa: E402
-from src.eval.rollout import evaluation_mode  # noqa: E402
-from src.rl.setup import make_env  # noqa: E402
+from src.eval.evaluate import resolve_target  # noqa: E402
 from src.sim.handmodel import load_hand  # noqa: E402
 from src.sim.layout import add_sensors  # noqa: E402
 from src.sim.scene import build_scene  # noqa: E402
@@ -75,7 +76,7 @@ def add_ghost(spec: mujoco.MjSpec) -> None:
 
 
 def render_model(env_cfg: DictConfig, object_xml: Path) -> mujoco.MjModel:
-    scene = build_scene(load_hand(env_cfg.hand), object_xml, env_cfg.sim)
+    scene = build_scene(load_hand(env_cfg.hand), object_xml, section(env_cfg, "sim"))
     add_sensors(scene)
     add_ghost(scene.spec)
     return scene.compile()
@@ -105,7 +106,8 @@ def frames(model: mujoco.MjModel, qpos: np.ndarray, target: np.ndarray, size: tu
 
 def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray, np.ndarray, Path]:
     """One deterministic episode: qpos per frame (T, nq), demo object states (T, 8), object model path."""
-    env = make_env(cfg, 1)
+    store = Store(cfg)
+    env = make_env(store, 1)
     policy = load_policy(checkpoint, cfg, 1, env.device)[0] if checkpoint is not None else None
     evaluation_mode(env)
     env.reset(torch.ones(1, dtype=torch.bool, device=env.device))
@@ -118,7 +120,7 @@ def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray
         env.t = env.t + 1
         qpos.append(env.backend.qpos[0].double().cpu().numpy().copy())
         obs = env.observe()
-    demo = artifacts.load(prepare_demo(cfg), "demo")  # the object model the environment was built with
+    demo = store.demo()  # the object model the environment was built with
     return np.stack(qpos), env.task.obj.cpu().numpy(), demo_object_xml(demo)
 
 

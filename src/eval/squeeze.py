@@ -13,10 +13,11 @@ from __future__ import annotations
 import torch
 from omegaconf import DictConfig
 
+from src.app.env import make_env
+from src.app.evaluation import rollout, score
+from src.app.store import Store
 from src.entry import stage_main
 from src.errors import StageError
-from src.eval.rollout import rollout, score
-from src.rl.setup import make_env
 
 
 def squeeze_actions(env, distance: torch.Tensor) -> torch.Tensor:
@@ -52,7 +53,7 @@ def main(cfg: DictConfig) -> None:
     distances = [float(x) for x in cfg.eval.squeeze]
     if not distances:
         raise StageError("eval.squeeze: expected a list of distances in metres, e.g. [0,0.04,0.08]")
-    env = make_env(cfg, len(distances))
+    env = make_env(Store(cfg), len(distances))
     if env.actions.mode != "hybrid":
         raise StageError(f"method={cfg.method.name} uses actions.mode={env.actions.mode}; the probe needs hybrid")
     for sm in env.hand.sides:  # squeeze_actions relies on this order (src/sim/handmodel.py)

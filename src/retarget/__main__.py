@@ -4,13 +4,13 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from src.app.store import Store
 from src.entry import stage_main
-from src.retarget.pipeline import ensure_retarget
 
 
 @stage_main("retarget", "kinematic retargeting of both hands over a clip, then the object-aware replay")
 def main(cfg: DictConfig) -> Path:
-    return ensure_retarget(cfg)
+    return Store(cfg).retarget().path
 
 
 if __name__ == "__main__":

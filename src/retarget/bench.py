@@ -18,15 +18,18 @@ import numpy as np
 import torch
 
 from src import entry
-from src.artifacts import SIDES, load
+from src.app.config import plain, section
+from src.app.store import Store
+from src.artifacts import SIDES
 from src.config_checks import ConfigValueError, check
 from src.errors import StageError
 from src.retarget import replay as R
-from src.retarget.kinematic import TIP_NAMES, RetargetSettings, SideProblem, retarget_side
-from src.retarget.pipeline import _plain, demo_path, object_xml, resolve_device, torch_threads
+from src.retarget.kinematic import TIP_NAMES, SideProblem, retarget_side
+from src.retarget.pipeline import object_xml, resolve_device, torch_threads
+from src.retarget.settings import RetargetSettings
 from src.sim.assets.build import urdf_path
 from src.sim.backends import resolve_backend
-from src.sim.handmodel import HandModel, load_hand
+from src.sim.handmodel import HandModel
 from src.sim.layout import object_states
 from src.sim.world import compile_scene
 
@@ -163,11 +166,11 @@ def main(argv: list[str] | None = None) -> None:
     opts, rest = command_line("retarget-bench", DESCRIPTION, BENCH_KEYS, argv)
     cfg = composed("retarget-bench", rest)
     repeats = int(opts.get("repeats", 3))
-    demo = load(demo_path(cfg), "demo")
-    hand = load_hand(cfg.hand)
-    settings = RetargetSettings.from_cfg(_plain(cfg.retarget))
-    device = resolve_device(str(cfg.retarget.device))
-    threads = int(cfg.retarget.get("threads") or 1)
+    store = Store(cfg)
+    demo, hand = store.demo(), store.hand()
+    settings, sim = section(cfg, "retarget"), section(cfg, "sim")
+    device = resolve_device(settings.device)
+    threads = settings.threads or 1
     T = demo["obj_pos"].shape[0]
     cpu = torch.get_num_threads()
     print(f"clip {demo.meta.get('clip')} ({T} frames), hand {hand.name}, device {device}, torch threads {threads}")
@@ -184,19 +187,19 @@ def main(argv: list[str] | None = None) -> None:
     )
     if opts.get("dex", "true").lower() != "false":
         starts = {s: r.x0[0] for s, r in res.items()}
-        dex_q, t_dex = run_dex(hand, _plain(cfg.hand), demo, starts)
+        dex_q, t_dex = run_dex(hand, plain(cfg.hand), demo, starts)
         if dex_q is not None:
             dex_err = errors(hand, demo, settings, dex_q)
             per = t_dex / (2 * T) * 1000
             print(f"dex-retargeting 0.5.0 (per frame): {t_dex:.2f} s  ({per:.1f} ms/frame/hand)  {_fmt(dex_err)}")
             print(f"speed-up: {t_dex / t_ours:.1f}x")
     if opts.get("replay", "true").lower() != "false":
-        rs = R.ReplaySettings.from_cfg(_plain(cfg.retarget.get("replay")), str(cfg.sim.backend))
-        model, layout = compile_scene(hand, object_xml(demo), cfg.sim)
+        steps, backend = settings.replay.steps, settings.replay.backend or sim.backend
+        model, layout = compile_scene(hand, object_xml(demo), sim)
         q_kin = np.stack([ours_q[s] for s in SIDES], axis=1)
-        R.replay(hand, model, layout, q_kin[:2], object_states(demo)[:2], rs)  # warm-up (Warp compiles)
-        _, t_rep = R.replay(hand, model, layout, q_kin, object_states(demo), rs)
-        print(f"replay ({T} worlds x {rs.steps} steps, {resolve_backend(rs.backend)}): {t_rep:.2f} s")
+        R.replay(hand, model, layout, q_kin[:2], object_states(demo)[:2], steps, backend)  # warm-up (Warp compiles)
+        _, t_rep = R.replay(hand, model, layout, q_kin, object_states(demo), steps, backend)
+        print(f"replay ({T} worlds x {steps} steps, {resolve_backend(backend)}): {t_rep:.2f} s")
     torch.set_num_threads(cpu)
 
 

@@ -24,59 +24,17 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import torch
 
 from src.retarget import wrist as W
 from src.retarget.fk import HandKinematics
-from src.retarget.solver import LMResult, LMSettings, levenberg_marquardt
+from src.retarget.settings import JointGroups, RetargetSettings
+from src.retarget.solver import LMResult, levenberg_marquardt
 from src.sim.handmodel import HandModel, SideModel
 
 TIP_NAMES = {16: "thumb", 17: "index", 18: "middle", 19: "ring", 20: "pinky"}
-
-
-@dataclass(frozen=True)
-class RetargetSettings:
-    """The kinematic part of the `retarget:` config section."""
-
-    iterations: int = 20
-    tol: float = 2e-3
-    damping: float = 1.0
-    huber_delta: float = 0.02
-    vector_weight: float = 1.0
-    wrist_weight: float = 0.05
-    tip_weight: float = 0.1
-    other_weight: float = 0.0
-    smooth: tuple[float, float, float] = (4e-3, 4e-3, 4.0)  # finger, wrist_rot, wrist_trans
-    prior: tuple[float, float, float] = (1e-4, 0.0, 0.0)
-    finger_init: str = "mid"  # mid | rest
-    wrist_init: str = "mano"  # mano | palm
-
-    @staticmethod
-    def from_cfg(r: Mapping[str, Any]) -> RetargetSettings:
-        pw, sm, pr = r.get("position_weights") or {}, r.get("smooth") or {}, r.get("prior") or {}
-        d = RetargetSettings()
-        groups = ("finger", "wrist_rot", "wrist_trans")
-        return RetargetSettings(
-            iterations=int(r.get("iterations", d.iterations)),
-            tol=float(r.get("tol", d.tol)),
-            damping=float(r.get("damping", d.damping)),
-            huber_delta=float(r.get("huber_delta", d.huber_delta)),
-            vector_weight=float(r.get("vector_weight", d.vector_weight)),
-            wrist_weight=float(pw.get("wrist", d.wrist_weight)),
-            tip_weight=float(pw.get("tips", d.tip_weight)),
-            other_weight=float(pw.get("other", d.other_weight)),
-            smooth=tuple(float(sm.get(g, v)) for g, v in zip(groups, d.smooth, strict=True)),
-            prior=tuple(float(pr.get(g, v)) for g, v in zip(groups, d.prior, strict=True)),
-            finger_init=str(r.get("finger_init", d.finger_init)),
-            wrist_init=str(r.get("wrist_init", d.wrist_init)),
-        )
-
-    @property
-    def lm(self) -> LMSettings:
-        return LMSettings(iterations=self.iterations, tol=self.tol, damping=self.damping)
 
 
 def huber(e: torch.Tensor, delta: float) -> tuple[torch.Tensor, torch.Tensor]:
@@ -116,8 +74,9 @@ class SideProblem:
         idx = torch.as_tensor(r.human_idx, device=device)
         vec = scaling * (h[:, idx] - h[:, :1])  # (T, Nv, 3)
         pos = torch.cat([h[:, :1], h[:, idx]], dim=1)  # (T, F, 3)
-        kind = [settings.tip_weight if i in TIP_NAMES else settings.other_weight for i in r.human_idx]
-        w = torch.as_tensor([settings.wrist_weight, *kind], dtype=dtype, device=device)
+        pw = settings.position_weights
+        kind = [pw.tips if i in TIP_NAMES else pw.other for i in r.human_idx]
+        w = torch.as_tensor([pw.wrist, *kind], dtype=dtype, device=device)
         return cls(side=side, kin=kin, vec_target=vec, pos_target=pos, pos_weight=w, settings=settings)
 
     @property
@@ -151,9 +110,9 @@ class SideProblem:
         p = self.kin.positions(q)
         return ((p[:, 1:] - p[:, :1]) - self.vec_target).norm(dim=-1)
 
-    def group_weights(self, values: tuple[float, float, float]) -> torch.Tensor:
-        """(A,) per independent joint, from (finger, wrist_rot, wrist_trans) values."""
-        table = dict(zip(("finger", "wrist_rot", "wrist_trans"), values, strict=True))
+    def group_weights(self, values: JointGroups) -> torch.Tensor:
+        """(A,) per independent joint, from a value per joint group."""
+        table = values.as_dict()
         return torch.as_tensor([table[g] for g in self.side.groups], dtype=self.kin.dtype, device=self.kin.device)
 
 

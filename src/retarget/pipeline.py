@@ -1,13 +1,14 @@
-"""The retarget stage end to end: demo in, `retarget` artifact out (kinematic solution + replay + metrics).
+"""The retarget stage: demo in, the `retarget` artifact's arrays out (kinematic solution + replay + metrics).
 
-`ensure_retarget(cfg)` is what other stages call: it reuses the artifact at the deterministic path
-`<paths.cache>/retarget/<hand>/<clip>-<key>.npz` when its provenance key (hand config, retarget config,
-physics settings, the demo's key) is current, and rebuilds it otherwise.
+`provenance` names what the artifact depends on (hand config, retarget settings, physics settings, the
+demo's key) and `build` makes it; the artifact store (`src.app.store`) decides where it lives and when it
+is rebuilt.
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import time
 from collections.abc import Iterator
@@ -16,28 +17,23 @@ from typing import Any
 
 import numpy as np
 import torch
-from omegaconf import DictConfig, OmegaConf
 
-from src import artifacts
 from src.artifacts import SIDES, Artifact, Provenance
 from src.data.demo import object_xml as demo_object_xml
-from src.data.pipeline import prepare_demo
 from src.errors import StageError
 from src.retarget import replay as R
-from src.retarget.kinematic import RetargetSettings, SideProblem, retarget_side, tip_error_table
+from src.retarget.kinematic import SideProblem, retarget_side, tip_error_table
+from src.retarget.settings import RetargetSettings
 from src.sim.backends import resolve_backend
-from src.sim.handmodel import HandModel, load_hand
+from src.sim.handmodel import HandModel
 from src.sim.layout import initial_qpos, object_states
+from src.sim.settings import SimSettings
 from src.sim.world import compile_scene
 
 log = logging.getLogger("retarget")
 # Settings that change where or how fast, not what: kept out of the provenance key.
 NOT_KEYED_RETARGET = ("device", "threads", "demo")
 NOT_KEYED_SIM = ("name", "backend", "warp")  # the replay sizes its own Warp buffers
-
-
-def _plain(node: Any) -> Any:
-    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
 
 
 def resolve_device(name: str) -> torch.device:
@@ -58,17 +54,6 @@ def torch_threads(n: int | None) -> Iterator[None]:
         torch.set_num_threads(before)
 
 
-def demo_path(cfg: DictConfig) -> Path:
-    """The demo artifact of the run: `retarget.demo` if set, else the data stage's (built if needed)."""
-    given = cfg.retarget.get("demo")
-    if given:
-        p = Path(str(given))
-        if not p.is_file():
-            raise StageError(f"retarget.demo: no such file {p}")
-        return p
-    return prepare_demo(cfg)
-
-
 def object_xml(demo: Artifact) -> Path:
     path = demo_object_xml(demo)
     if not path.is_file():
@@ -76,30 +61,24 @@ def object_xml(demo: Artifact) -> Path:
     return path
 
 
-def provenance(cfg: DictConfig, demo: Artifact) -> Provenance:
-    r = {k: v for k, v in _plain(cfg.retarget).items() if k not in NOT_KEYED_RETARGET}
-    sim = {k: v for k, v in _plain(cfg.sim).items() if k not in NOT_KEYED_SIM}
-    return Provenance("retarget", {"hand": _plain(cfg.hand), "retarget": r, "sim": sim}, {"demo": demo.key})
-
-
-def clip_name(cfg: DictConfig, demo: Artifact) -> str:
-    return str(demo.meta.get("clip") or cfg.clip.name) if cfg.retarget.get("demo") else str(cfg.clip.name)
-
-
-def artifact_path(cfg: DictConfig, kind: str, hand: str, clip: str, key: str) -> Path:
-    return Path(str(cfg.paths.cache)) / kind / hand / f"{clip}-{key}.npz"
+def provenance(hand_config: dict[str, Any], settings: RetargetSettings, sim: SimSettings, demo: Artifact) -> Provenance:
+    """What a retarget artifact depends on; `hand_config` is the `hand` config node as plain values."""
+    r = {k: v for k, v in dataclasses.asdict(settings).items() if k not in NOT_KEYED_RETARGET}
+    physics = {k: v for k, v in dataclasses.asdict(sim).items() if k not in NOT_KEYED_SIM}
+    return Provenance("retarget", {"hand": hand_config, "retarget": r, "sim": physics}, {"demo": demo.key})
 
 
 def _mm(x: np.ndarray) -> dict[str, float]:
     return {"mean": float(np.mean(x) * 1000), "max": float(np.max(x) * 1000)}
 
 
-def build(cfg: DictConfig, hand: HandModel, demo: Artifact) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+def build(
+    s: RetargetSettings, sim: SimSettings, hand: HandModel, demo: Artifact
+) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """Run both steps; return the artifact's arrays and its meta (names and metrics)."""
-    s = RetargetSettings.from_cfg(_plain(cfg.retarget))
-    device = resolve_device(str(cfg.retarget.device))
+    device = resolve_device(s.device)
     t0 = time.perf_counter()
-    with torch_threads(cfg.retarget.get("threads")):
+    with torch_threads(s.threads):
         kin = {
             sm.side: retarget_side(
                 sm, demo[f"{sm.side}/joints"], demo[f"{sm.side}/wrist_quat"], hand.retarget.scaling, s, device
@@ -109,21 +88,21 @@ def build(cfg: DictConfig, hand: HandModel, demo: Artifact) -> tuple[dict[str, n
     t_kin = time.perf_counter() - t0
     q_kin = np.stack([kin[side].qpos for side in SIDES], axis=1)  # (T, 2, J)
     obj = object_states(demo)  # (T, 8)
-    model, layout = compile_scene(hand, object_xml(demo), cfg.sim)
-    rs = R.ReplaySettings.from_cfg(_plain(cfg.retarget.get("replay")), str(cfg.sim.backend))
-    q_rep, t_rep = R.replay(hand, model, layout, q_kin, obj, rs)
+    model, layout = compile_scene(hand, object_xml(demo), sim)
+    backend = s.replay.backend or sim.backend
+    q_rep, t_rep = R.replay(hand, model, layout, q_kin, obj, s.replay.steps, backend)
     before = R.penetration(model, initial_qpos(model, layout, q_kin, obj))
     after_states = initial_qpos(model, layout, q_rep, obj)
     after = R.penetration(model, after_states)
     frames = R.read_frames(hand, model, after_states)
     tracking, t_track = {}, 0.0
-    if cfg.retarget.get("tracking", True):
+    if s.tracking:
         t1 = time.perf_counter()
-        free_model, free_layout = compile_scene(hand, None, cfg.sim)
-        tracking = R.tracking(hand, free_model, free_layout, q_kin, int(cfg.sim.substeps))
+        free_model, free_layout = compile_scene(hand, None, sim)
+        tracking = R.tracking(hand, free_model, free_layout, q_kin, sim.substeps)
         t_track = time.perf_counter() - t1
     arrays, meta = {}, {"names": {}, "metrics": {}}
-    with torch_threads(cfg.retarget.get("threads")):
+    with torch_threads(s.threads):
         for sm in hand.sides:
             side, k, f = sm.side, kin[sm.side], frames[sm.side]
             arrays.update(
@@ -162,7 +141,7 @@ def build(cfg: DictConfig, hand: HandModel, demo: Artifact) -> tuple[dict[str, n
             }
     meta["seconds"] = {"kinematic": t_kin, "replay": t_rep, "tracking": t_track}
     meta["device"] = str(device)
-    meta["replay_backend"] = resolve_backend(rs.backend)
+    meta["replay_backend"] = resolve_backend(backend)
     meta["fps"] = demo.meta.get("fps")
     meta["clip"] = demo.meta.get("clip")
     return arrays, meta
@@ -184,18 +163,3 @@ def summary(meta: dict[str, Any]) -> str:
     s = meta["seconds"]
     lines.append(f"time: kinematic {s['kinematic']:.2f} s, replay {s['replay']:.2f} s, tracking {s['tracking']:.2f} s")
     return "\n".join(lines)
-
-
-def ensure_retarget(cfg: DictConfig) -> Path:
-    """The path of a current `retarget` artifact for (cfg.hand, cfg.clip), building it if missing or stale."""
-    demo = artifacts.load(demo_path(cfg), "demo")
-    hand = load_hand(cfg.hand)
-    prov = provenance(cfg, demo)
-    path = artifact_path(cfg, "retarget", hand.name, clip_name(cfg, demo), prov.key)
-    if artifacts.load_if_current(path, "retarget", prov.key) is not None:
-        log.info("retarget %s is current", path)
-        return path
-    arrays, meta = build(cfg, hand, demo)
-    artifacts.save(path, "retarget", arrays, prov, meta)
-    log.info("%s", summary(meta))
-    return path

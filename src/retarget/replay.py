@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
 
 import mujoco
 import numpy as np
@@ -30,18 +29,6 @@ from src.errors import StageError
 from src.sim.backends import make_backend
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, initial_qpos
-
-
-@dataclass(frozen=True)
-class ReplaySettings:
-    steps: int = 60  # physics steps with the object pinned (0.5 s at 1/120 s)
-    backend: str = "auto"
-
-    @staticmethod
-    def from_cfg(r: Any, sim_backend: str = "auto") -> ReplaySettings:
-        r = r or {}
-        b = r.get("backend") or sim_backend
-        return ReplaySettings(steps=int(r.get("steps", 60)), backend=str(b))
 
 
 @dataclass
@@ -58,13 +45,14 @@ def replay(
     layout: SceneLayout,
     q_kin: np.ndarray,
     obj: np.ndarray,
-    settings: ReplaySettings,
+    steps: int,
+    backend: str,
 ) -> tuple[np.ndarray, float]:
     """Physics replay of q_kin (T, 2, J) with the object pinned at obj (T, 8) -> joints (T, 2, J), seconds."""
     t0 = time.perf_counter()
     T = q_kin.shape[0]
     states = initial_qpos(model, layout, q_kin, obj)  # (T, nq)
-    b = make_backend(model, T, settings.backend, substeps=1, qpos_init=states[0])
+    b = make_backend(model, T, backend, substeps=1, qpos_init=states[0])
     L = layout.to(b.device)
     qpos0 = torch.as_tensor(states, dtype=b.qpos.dtype, device=b.device)
     b.reset(torch.ones(T, dtype=torch.bool, device=b.device), qpos0, torch.zeros_like(b.qvel))
@@ -72,7 +60,7 @@ def replay(
     targets = torch.as_tensor(act.reshape(T, -1), dtype=b.ctrl.dtype, device=b.device)
     pin = torch.as_tensor(obj, dtype=b.qpos.dtype, device=b.device)
     bad = torch.zeros(T, dtype=torch.bool, device=b.device)
-    for _ in range(settings.steps):
+    for _ in range(steps):
         b.ctrl[:, L.ctrl.flatten()] = targets  # a reset clears the inputs; write them every step
         b.qpos[:, L.obj_qpos] = pin
         b.qvel[:, L.obj_qvel] = 0.0

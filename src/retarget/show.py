@@ -17,12 +17,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
-from src.artifacts import load  # noqa: E402
-from src.contact.pipeline import ensure_contacts, posed_parts  # noqa: E402
+from src.app.config import section  # noqa: E402
+from src.app.store import Store  # noqa: E402
+from src.data.demo import posed_parts  # noqa: E402
 from src.retarget.bench import command_line, composed  # noqa: E402
-from src.retarget.kinematic import RetargetSettings, SideProblem  # noqa: E402
-from src.retarget.pipeline import _plain, demo_path, ensure_retarget  # noqa: E402
-from src.sim.handmodel import load_hand  # noqa: E402
+from src.retarget.kinematic import SideProblem  # noqa: E402
 
 SHOW_KEYS = ("frames", "out")
 DESCRIPTION = "a picture of a few frames: human joints, robot keypoints and fingertips, contacts"
@@ -35,10 +34,9 @@ def _base_to_world(p: np.ndarray, pos: np.ndarray, quat: np.ndarray) -> np.ndarr
 
 
 def draw(cfg, frames: list[int], out: Path) -> Path:
-    ret = load(ensure_retarget(cfg), "retarget")
-    con = load(ensure_contacts(cfg), "contacts")
-    demo = load(demo_path(cfg), "demo")
-    hand = load_hand(cfg.hand)
+    store = Store(cfg)
+    ret, con, demo, hand = store.retarget(), store.contacts(), store.demo(), store.hand()
+    settings = section(cfg, "retarget")
     T = demo["obj_pos"].shape[0]
     frames = [min(max(0, f), T - 1) for f in frames]
     parts = posed_parts(demo)  # (T, N, P, 3)
@@ -51,7 +49,7 @@ def draw(cfg, frames: list[int], out: Path) -> Path:
             s = sm.side
             h = demo[f"{s}/joints"][t]
             ax.scatter(*h.T, s=8, c="0.35", label="human joints" if s == "left" else None)
-            prob = SideProblem.build(sm, demo[f"{s}/joints"][t : t + 1], hand.retarget.scaling, _settings(cfg))
+            prob = SideProblem.build(sm, demo[f"{s}/joints"][t : t + 1], hand.retarget.scaling, settings)
             p = prob.kin.positions(torch.as_tensor(ret[f"{s}/qpos_kin"][t : t + 1], dtype=torch.float64))[0].numpy()
             target = p[:1] + prob.vec_target[0].numpy()
             ax.scatter(*target.T, s=20, marker="x", c="k", label="scaled targets" if s == "left" else None)
@@ -77,10 +75,6 @@ def draw(cfg, frames: list[int], out: Path) -> Path:
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return out
-
-
-def _settings(cfg):
-    return RetargetSettings.from_cfg(_plain(cfg.retarget))
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -5,7 +5,7 @@ controller's force toward the next demo frame (src/sim/virtual_controller.py); `
 rewards and terminations on the new state; finished worlds reset in place; observations. Everything is a
 batched torch operation on the backend's views, with no host synchronisation per step. The pieces
 (src/rl/actions.py, rewards.py, observations.py, the controller) are pure functions or small objects tested
-alone; this module only decides their order. `make_env(cfg)` builds it from the config.
+alone; this module only decides their order. `src.app.env.make_env(store, n)` builds it from the config.
 
 Episodes end (as in the reference's `_get_dones`) at the end of the clip, when the object's base falls
 below `drop_below` (m, world), when a world goes unstable (non-finite state), and on the early reset: once

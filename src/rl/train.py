@@ -3,7 +3,7 @@
 One epoch, written out: collect `horizon` steps from every world -> PPO update (TorchRL GAE + clipped loss)
 -> curriculum update -> log -> checkpoint -> (every `eval_every` epochs) ADD-AUC evaluation. The budget is
 `rl.max_epochs`; `rl.max_minutes` is a safety net that stops the run early (re-run with a larger value to
-go on). Then the best checkpoint is evaluated (src/eval/evaluate.py). Re-running the same command continues
+go on). Then the best checkpoint is evaluated (src/app/evaluation.py). Re-running the same command continues
 an interrupted run from its `last.pt` (same epoch, curriculum, optimiser, RNG and simulator state); a
 finished run is not trained again. One process at a time works in a run directory (src/runlock.py);
 SIGINT/SIGTERM stop at the end of an epoch with `last.pt` saved (src/rl/signals.py).
@@ -22,11 +22,12 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from src.app.env import make_env, ppo_config
+from src.app.evaluation import evaluate_run, rollout, score
+from src.app.store import Store
 from src.artifacts import Provenance, write_text_atomic
 from src.entry import stage_main
 from src.errors import StageError
-from src.eval.evaluate import evaluate_run
-from src.eval.rollout import rollout, score
 from src.rl import checkpoint as ckpt
 from src.rl import signals
 from src.rl.conditions import Conditions
@@ -35,7 +36,6 @@ from src.rl.env import BimanualEnv
 from src.rl.logger import Logger
 from src.rl.ppo import PPO
 from src.rl.rollout import collect, make_buffer, profiled
-from src.rl.setup import make_env, ppo_config
 from src.runlock import RunLock
 from src.settings import typed
 
@@ -100,12 +100,13 @@ def step_means(infos: list[dict], keys: tuple[str, ...]) -> dict[str, float]:
 class Trainer:
     """Holds the pieces of one run; `run()` is the loop."""
 
-    def __init__(self, cfg: DictConfig, run_dir: Path):
-        self.cfg, self.run_dir = cfg, run_dir
+    def __init__(self, store: Store, run_dir: Path):
+        cfg = store.cfg
+        self.store, self.cfg, self.run_dir = store, cfg, run_dir
         self.best_by = best_rule(cfg.rl)
         ckpt.seed_everything(int(cfg.seed))
-        self.env = make_env(cfg, int(cfg.rl.num_envs))
-        self.ppo = PPO(self.env.obs_dim, self.env.act_dim, self.env.num_envs, ppo_config(cfg.rl), self.env.device)
+        self.env = make_env(store, int(cfg.rl.num_envs))
+        self.ppo = PPO(self.env.obs_dim, self.env.act_dim, self.env.num_envs, ppo_config(cfg), self.env.device)
         self.max_epochs = int(cfg.rl.max_epochs)
         self.curriculum = make_curriculum(cfg.method, self.max_epochs, self.env.T - 1)
         self.gen = torch.Generator().manual_seed(int(cfg.seed))
@@ -297,7 +298,7 @@ class Trainer:
 
     def evaluate(self) -> tuple[float, float]:
         if self.eval_env is None:
-            self.eval_env = make_env(self.cfg, int(self.cfg.eval.episodes))
+            self.eval_env = make_env(self.store, int(self.cfg.eval.episodes))
         e = self.eval_env
         achieved, alive = rollout(e, lambda o: self.ppo.act(o, deterministic=True)[0])
         auc = score(achieved, alive, e.task.obj, e.task.part_points, float(self.cfg.eval.tau_max))["add_auc"]
@@ -378,13 +379,14 @@ def _drop_later_best(run_dir: Path, iteration: int) -> None:
 def train(cfg: DictConfig) -> Path:
     began = time.perf_counter()
     run_dir = Path(cfg.run.dir)
+    store = Store(cfg)
     with RunLock(run_dir):
         state = prepare_run_dir(cfg, run_dir)
         if not cfg.method.learn:
             log.info("%s does not learn: evaluating the replay of the retargeted joints", cfg.method.name)
-            evaluate_run(cfg, run_dir, None)
+            evaluate_run(store, run_dir, None)
             return run_dir
-        trainer = Trainer(cfg, run_dir)
+        trainer = Trainer(store, run_dir)
         if state is not None:
             trainer.restore(state)
             log.info("resuming %s at iteration %d", run_dir, trainer.iteration)
@@ -393,7 +395,7 @@ def train(cfg: DictConfig) -> Path:
             with signals.graceful_stop():
                 trainer.run()
             signals.raise_if_stopped(trainer.iteration, run_dir)
-        evaluate_run(cfg, run_dir, run_dir / f"{cfg.eval.checkpoint}.pt")
+        evaluate_run(store, run_dir, run_dir / f"{cfg.eval.checkpoint}.pt")
     return run_dir
 
 

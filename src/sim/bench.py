@@ -15,8 +15,9 @@ import time
 import torch
 from omegaconf import DictConfig
 
+from src.app.env import make_env
+from src.app.store import Store
 from src.entry import stage_main
-from src.rl.setup import make_env
 from src.sim.backends import resolve_backend
 from src.sim.timing import sync, timed
 
@@ -91,7 +92,7 @@ def profile_env(env, steps: int) -> dict[str, float]:
 def main(cfg: DictConfig) -> str:
     n, steps, warmup = int(cfg.bench.num_envs), int(cfg.bench.steps), int(cfg.bench.warmup)
     t0 = time.perf_counter()
-    env = make_env(cfg, n)
+    env = make_env(Store(cfg), n)
     log.info(
         "built %s x %d worlds on %s (%s) in %.1f s: nq %d, ngeom %d, obs %d, actions %d",
         cfg.hand.name,

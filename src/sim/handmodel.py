@@ -10,14 +10,13 @@ K collision links.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import mujoco
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
 
 from src.artifacts import SIDES
 from src.errors import StageError
@@ -172,7 +171,12 @@ class HandModel:
 
 
 def _plain(node: Any) -> Any:
-    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+    """A hand config (a YAML mapping, or a config node that reads like one) as plain dicts and lists."""
+    if isinstance(node, Mapping):
+        return {k: _plain(v) for k, v in node.items()}
+    if isinstance(node, Sequence) and not isinstance(node, str):
+        return [_plain(v) for v in node]
+    return node
 
 
 def _need(cfg: Mapping, key: str, where: str) -> Any:

@@ -15,12 +15,11 @@ import os
 
 from omegaconf import DictConfig
 
-from src import artifacts
-from src.data.pipeline import prepare_demo
+from src.app.config import section
+from src.app.env import scene_model, warp_sizes
+from src.app.store import Store
 from src.entry import stage_main
 from src.errors import StageError
-from src.rl.setup import scene_model, warp_sizes
-from src.sim.handmodel import load_hand
 
 log = logging.getLogger("prebuild")
 
@@ -42,9 +41,8 @@ def main(cfg: DictConfig) -> str:
         raise StageError(msg) from None
     if str(p.format) not in FORMATS:  # checked before anything is built
         raise StageError(f"prebuild.format is {p.format!r}; expected {' or '.join(FORMATS)}")
-    demo = artifacts.load(prepare_demo(cfg), "demo")
-    model, _ = scene_model(cfg, load_hand(cfg.hand), demo)
-    sizes = warp_sizes(cfg)
+    model, _ = scene_model(Store(cfg))
+    sizes = warp_sizes(section(cfg, "sim").warp)
     sizes["njmax"] = sizes["njmax"] or default_njmax(model, sizes["nconmax"])
     stats = prebuild(model, {"substeps": int(cfg.sim.substeps), **sizes}, target, str(p.format), int(p.threads))
     if stats["present"] < stats["variants"]:

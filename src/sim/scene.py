@@ -15,16 +15,14 @@ between the hands with scene-internal bits (8/16 per hand for self contact, 32/6
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import mujoco
-from omegaconf import DictConfig, OmegaConf
 
 from src.errors import StageError
 from src.sim.handmodel import HandModel, SideModel
+from src.sim.settings import SimSettings
 
 OBJECT = 1
 HAND = 2
@@ -41,64 +39,13 @@ SOLVERS = {"newton": "mjSOL_NEWTON", "cg": "mjSOL_CG", "pgs": "mjSOL_PGS"}
 CONES = {"pyramidal": "mjCONE_PYRAMIDAL", "elliptic": "mjCONE_ELLIPTIC"}
 
 
-@dataclass(frozen=True)
-class SceneOptions:
-    """The scene part of conf/sim/*.yaml as plain values."""
-
-    timestep: float = 1 / 120
-    integrator: str = "implicitfast"
-    solver: str = "newton"
-    cone: str = "pyramidal"
-    iterations: int = 20
-    ls_iterations: int = 10
-    floor: bool = True
-    support: bool = True
-    support_xy: tuple[float, float] = (0.0, -0.08)
-    support_top: float = 0.95  # m, height of the support's top face
-    support_size: tuple[float, float, float] = (0.2, 0.2, 0.1)  # m, full extents
-    support_friction: float = 1.0
-    object_pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    hand_gravcomp: float = 1.0
-    hand_self: bool = False
-    hand_hand: bool = False
-
-    @staticmethod
-    def from_cfg(cfg: Any) -> SceneOptions:
-        """From the composed config, or its `sim` node (either works)."""
-        if isinstance(cfg, DictConfig):
-            cfg = OmegaConf.to_container(cfg, resolve=True)
-        cfg = dict(cfg or {})
-        sim = cfg.get("sim", cfg)
-        scene, coll = sim.get("scene") or {}, sim.get("collision") or {}
-        sup = scene.get("support") or {}
-        d = SceneOptions()
-        return SceneOptions(
-            timestep=float(sim.get("timestep", d.timestep)),
-            integrator=str(sim.get("integrator", d.integrator)),
-            solver=str(sim.get("solver", d.solver)),
-            cone=str(sim.get("cone", d.cone)),
-            iterations=int(sim.get("iterations", d.iterations)),
-            ls_iterations=int(sim.get("ls_iterations", d.ls_iterations)),
-            floor=bool(scene.get("floor", d.floor)),
-            support=bool(sup.get("enabled", d.support)),
-            support_xy=tuple(float(v) for v in sup.get("xy", d.support_xy)),
-            support_top=float(sup.get("top", d.support_top)),
-            support_size=tuple(float(v) for v in sup.get("size", d.support_size)),
-            support_friction=float(sup.get("friction", d.support_friction)),
-            object_pos=tuple(float(v) for v in (scene.get("object_pos") or d.object_pos)),
-            hand_gravcomp=float(scene.get("hand_gravcomp", d.hand_gravcomp)),
-            hand_self=bool(coll.get("hand_self", d.hand_self)),
-            hand_hand=bool(coll.get("hand_hand", d.hand_hand)),
-        )
-
-
 @dataclass
 class Scene:
     """An uncompiled two-hand scene and the names needed to address its parts."""
 
     spec: mujoco.MjSpec
     hand: HandModel
-    options: SceneOptions
+    options: SimSettings
     has_object: bool
 
     @staticmethod
@@ -124,7 +71,7 @@ class Scene:
             raise StageError(f"the {self.hand.name} scene does not compile: {e}") from None
 
 
-def _set_options(spec: mujoco.MjSpec, o: SceneOptions) -> None:
+def _set_options(spec: mujoco.MjSpec, o: SimSettings) -> None:
     for key, table in (("integrator", INTEGRATORS), ("solver", SOLVERS), ("cone", CONES)):
         if getattr(o, key) not in table:
             raise StageError(f"sim.{key} '{getattr(o, key)}' is not one of {', '.join(table)}")
@@ -136,9 +83,9 @@ def _set_options(spec: mujoco.MjSpec, o: SceneOptions) -> None:
     spec.option.ls_iterations = o.ls_iterations
 
 
-def _add_world(spec: mujoco.MjSpec, o: SceneOptions) -> None:
+def _add_world(spec: mujoco.MjSpec, o: SimSettings) -> None:
     world = spec.worldbody
-    if o.floor:
+    if o.scene.floor:
         world.add_geom(
             name="floor",
             type=mujoco.mjtGeom.mjGEOM_PLANE,
@@ -147,16 +94,17 @@ def _add_world(spec: mujoco.MjSpec, o: SceneOptions) -> None:
             conaffinity=OBJECT,
             rgba=[0.82, 0.82, 0.8, 1],
         )
-    if o.support:
-        sx, sy, sz = o.support_size
+    sup = o.scene.support
+    if sup.enabled:
+        sx, sy, sz = sup.size
         world.add_geom(
             name="support",
             type=mujoco.mjtGeom.mjGEOM_BOX,
             size=[sx / 2, sy / 2, sz / 2],
-            pos=[o.support_xy[0], o.support_xy[1], o.support_top - sz / 2],
+            pos=[sup.xy[0], sup.xy[1], sup.top - sz / 2],
             contype=WORLD,
             conaffinity=OBJECT,
-            friction=[o.support_friction, 0.005, 0.0001],
+            friction=[sup.friction, 0.005, 0.0001],
             rgba=[0.55, 0.42, 0.3, 1],
         )
     world.add_light(pos=[0, -0.6, 2.2], dir=[0, 0.4, -1], diffuse=[0.7, 0.7, 0.7])
@@ -174,12 +122,12 @@ def _load_child(path: Path, parent: mujoco.MjSpec) -> mujoco.MjSpec:
     return child
 
 
-def _collision_bits(side: str, o: SceneOptions) -> tuple[int, int]:
+def _collision_bits(side: str, o: SimSettings) -> tuple[int, int]:
     contype, conaffinity = HAND, OBJECT
-    if o.hand_self:
+    if o.collision.hand_self:
         contype |= SELF_BIT[side]
         conaffinity |= SELF_BIT[side]
-    if o.hand_hand:
+    if o.collision.hand_hand:
         is_bit, hits_bit = CROSS_BIT[side]
         contype |= is_bit
         conaffinity |= hits_bit
@@ -209,38 +157,34 @@ def _joint_distance_pairs(spec: mujoco.MjSpec, bodies: list[str], max_joints: in
     return pairs
 
 
-def _attach_hand(spec: mujoco.MjSpec, side: SideModel, o: SceneOptions) -> None:
+def _attach_hand(spec: mujoco.MjSpec, side: SideModel, o: SimSettings) -> None:
     child = _load_child(side.mjcf, spec)
     prefix = Scene.prefix(side.side)
     spec.attach(child, prefix=prefix, frame=spec.worldbody.add_frame())
     contype, conaffinity = _collision_bits(side.side, o)
     for body in spec.bodies:
         if body.name.startswith(prefix):
-            body.gravcomp = o.hand_gravcomp
+            body.gravcomp = o.scene.hand_gravcomp
     for geom in spec.geoms:
         if geom.name.startswith(prefix) and geom.contype:
             geom.contype, geom.conaffinity = contype, conaffinity
-    if o.hand_self:
+    if o.collision.hand_self:
         names = [prefix + b for b in side.collision_bodies]
         for a, b in _joint_distance_pairs(spec, names):
             spec.add_exclude(bodyname1=a, bodyname2=b)
 
 
-def _attach_object(spec: mujoco.MjSpec, object_xml: Path, o: SceneOptions) -> None:
+def _attach_object(spec: mujoco.MjSpec, object_xml: Path, o: SimSettings) -> None:
     child = _load_child(object_xml, spec)
-    frame = spec.worldbody.add_frame(pos=list(o.object_pos))
+    frame = spec.worldbody.add_frame(pos=list(o.scene.object_pos))
     spec.attach(child, prefix=Scene.prefix("object"), frame=frame)
     for required in ("object/bottom", "object/top"):
         if spec.body(required) is None:
             raise StageError(f"{object_xml}: needs bodies 'bottom' and 'top' (found no '{required[7:]}')")
 
 
-def build_scene(hand: HandModel, object_xml: Path | str | None, cfg: Mapping | DictConfig | None = None) -> Scene:
-    """Left hand, right hand, floor, support box and (if given) the object, as one uncompiled MjSpec.
-
-    `cfg` is the composed config or its `sim` node (timestep, solver, ..., `scene`, `collision`).
-    """
-    o = SceneOptions.from_cfg(cfg)
+def build_scene(hand: HandModel, object_xml: Path | str | None, o: SimSettings) -> Scene:
+    """Left hand, right hand, floor, support box and (if given) the object, as one uncompiled MjSpec."""
     spec = mujoco.MjSpec()
     spec.modelname = f"{hand.name}_scene"
     spec.compiler.degree = False
