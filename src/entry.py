@@ -30,6 +30,7 @@ from hydra.errors import ConfigCompositionException, MissingConfigException, Ove
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
+from src.app.config import validate
 from src.artifacts import ArtifactError
 from src.config_checks import ConfigValueError, check
 from src.data.clips import parse_clip
@@ -346,12 +347,14 @@ def _hydra_raises() -> Iterator[None]:
 
 
 def _prepare(cfg: DictConfig) -> None:
-    """Name the run after the command's overrides, then check config values (src/config_checks.py)."""
+    """Name the run after the command's overrides, check config values (src/config_checks.py), then type
+    every section once (src/app/config.py): an unknown or missing key fails by name before anything runs."""
     name_run(cfg, list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else [])
     try:
         check(cfg)
     except ConfigValueError as e:
         raise StageError(str(e)) from None
+    validate(cfg)
 
 
 def stage_main(

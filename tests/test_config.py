@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from conftest import ROOT
 
 from src.data.clips import parse_clip
 from src.entry import FILE_GROUPS, check_group_overrides, group_options
@@ -12,9 +13,7 @@ from src.entry import FILE_GROUPS, check_group_overrides, group_options
 def test_every_group_option_composes_into_the_typed_settings(compose, group):
     """Each option of each group composes, and every node with a settings class (src/app/config.py SECTIONS,
     the terminations, the method's curriculum) matches it key for key: no key unknown, none missing."""
-    from src.app.config import SECTIONS, plain, section
-    from src.app.env import termination_config
-    from src.rl.train import make_curriculum
+    from src.app.config import SECTIONS, section, validate
 
     options = group_options(group)
     assert options, f"conf/{group}/ is empty"
@@ -23,8 +22,7 @@ def test_every_group_option_composes_into_the_typed_settings(compose, group):
         assert cfg[group].name == option
         for key in SECTIONS:
             section(cfg, key)
-        termination_config(plain(cfg.env), 0.95)
-        make_curriculum(cfg.method, int(cfg.rl.max_epochs), 99)
+        validate(cfg)  # the sections and the method's curriculum
 
 
 def test_defaults_and_overrides(compose):
@@ -69,26 +67,30 @@ def test_method_presets_compose_into_env(compose):
 
 
 def test_every_method_builds_its_settings(compose):
-    from src.app.env import ppo_config, reward_config, termination_config
-    from src.rl.train import make_curriculum
+    from src.app.config import section
+    from src.rl.curriculum import make_curriculum
 
     for method in group_options("method"):
         cfg = compose(f"method={method}")
-        e = env_of(cfg)
-        reward_config(e), termination_config(e, 0.95), ppo_config(cfg)
-        c = make_curriculum(cfg.method, 1000, 99)
+        e = section(cfg, "env")
+        assert e.terminations.config(0.95).drop_below == pytest.approx(0.95 - e.terminations.drop_below)
+        c = make_curriculum(section(cfg, "method").curriculum, 1000, 99)
         assert (c is None) == (method in ("task_aux", "objdex", "kinematic")), method
 
 
 def test_unknown_settings_are_refused_by_name(compose):
-    from src.app.config import section
-    from src.app.env import ppo_config, reward_config
+    from src.app.config import section, validate
+    from src.app.env import ppo_config
     from src.settings import SettingsError
 
     with pytest.raises(SettingsError, match="rl.ppo.minibatchez is not a setting"):
         ppo_config(compose("+rl.ppo.minibatchez=3"))
     with pytest.raises(SettingsError, match="env.rewards.beta is not a setting"):
-        reward_config(env_of(compose("+env.rewards.beta=3")))
+        section(compose("+env.rewards.beta=3"), "env")
+    with pytest.raises(SettingsError, match="eval.episodez is not a setting"):
+        validate(compose("+eval.episodez=3"))
+    with pytest.raises(SettingsError, match="method.curriculum.decay_rate is not a setting"):
+        validate(compose("+method.curriculum.decay_rate=3"))
     with pytest.raises(SettingsError, match="sim.scene.support.hight is not a setting"):
         section(compose("+sim.scene.support.hight=1"), "sim")
     with pytest.raises(SettingsError, match="retarget.position_weights.tips is missing"):
@@ -123,3 +125,30 @@ def test_unknown_options_are_one_line_listing_valid_names():
     assert {"allegro", "schunk", "inspire", "xhand", "ability", "dexrobot"} <= set(group_options("hand"))
     assert "not of the form" in check_group_overrides(["clip=ketchup"])
     assert check_group_overrides(["hand=allegro", "seed=0-4", "rl.num_envs=8"]) is None
+
+
+def test_a_run_saved_before_the_env_group_reads_as_today(compose, tmp_path):
+    """A run directory's config.yaml from before method presets wrote env.* (its method kept its own
+    rewards and actions) is upgraded when it is evaluated: the method's values land in env."""
+    from omegaconf import OmegaConf
+
+    from src.app.config import plain, section, upgrade_run_config
+
+    now = compose("method=objdex")
+    old = OmegaConf.create(plain(now))
+    old.method.rewards = {"weights": dict(old.env.rewards.weights), "task_betas": [1.0, 20.0, 5.0]}
+    old.env.rewards.weights.contact, old.env.rewards.task_betas = 3.0, [10.0, 1.0, 5.0]
+    old.method.actions = {"mode": "kinematic"}
+    del old.env["name"]
+    new = upgrade_run_config(old)
+    assert set(new.method) == {"name", "learn", "curriculum"}
+    e = section(new, "env")
+    assert (e.name, e.actions.mode, e.rewards.task_betas, e.rewards.weights["contact"]) == (
+        "default",
+        "kinematic",
+        (1.0, 20.0, 5.0),
+        0.0,
+    )
+    assert upgrade_run_config(now) is now  # today's layout is left as it is
+    reference = ROOT / "results" / "h200-2026-12-22-reference" / "ours-allegro-lidbox-0-100-seed0" / "config.yaml"
+    assert section(upgrade_run_config(OmegaConf.load(reference)), "env").virtual_controller.kind == "pd"

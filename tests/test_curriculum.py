@@ -8,15 +8,15 @@ import dataclasses
 import pytest
 import torch
 
+from src.app.config import section
 from src.entry import compose
-from src.rl.curriculum import VirtualControllerCurriculum, exp_schedule, scaled
-from src.rl.train import make_curriculum
+from src.rl.curriculum import VirtualControllerCurriculum, exp_schedule, make_curriculum, scaled
 
 
 def configured(method: str, max_epochs: int = 5000):
     """The method's curriculum as training builds it from the composed config (conf/method/<method>.yaml), for
     the reference's 5000 epochs of the short clip (99 steps)."""
-    return make_curriculum(compose([f"method={method}"]).method, max_epochs, 99)
+    return make_curriculum(section(compose([f"method={method}"]), "method").curriculum, max_epochs, 99)
 
 
 REFERENCE = configured("ours")

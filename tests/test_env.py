@@ -8,10 +8,8 @@ import torch
 from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget, write_box_object
 
 from src import artifacts
-from src.app.config import plain, section
-from src.app.env import first_frame_qpos, reward_config, termination_config
-from src.rl.actions import ActionMap
-from src.rl.env import BimanualEnv
+from src.app.config import section
+from src.app.env import assemble, first_frame_qpos
 from src.rl.task import TaskData
 from src.sim.backends import make_backend
 from src.sim.handmodel import load_hand
@@ -54,10 +52,7 @@ def make_env(world, B=8, backend="cpu", **traj):
     con = artifacts.load(empty_contacts(world["tmp"] / "con.npz", hand, T), "contacts")
     be = make_backend(model, B, backend, substeps=2)
     task = TaskData.from_artifacts(demo, ret, con, hand, 1 / 60, be.device)
-    e = plain(cfg.env)
-    actions = ActionMap.build(hand, task.q_ref_act, "hybrid", 0.1, 1.0, (0.2, 0.5))
-    terms = termination_config(e, SUPPORT_TOP)
-    return BimanualEnv(be, world["layout"], hand, task, actions, reward_config(e), terms)
+    return assemble(section(cfg, "env"), be, world["layout"], hand, task, SUPPORT_TOP)
 
 
 def gains(B, kp=80.0, kv=5.0, force=50.0):

@@ -54,18 +54,19 @@ def expected_obs_dim(hand, parts: int) -> int:
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("hand", HANDS)
 def test_every_hand_steps_every_learning_method(hand, method, compose, stage_outputs):
-    from src.app.config import plain
+    from src.app.config import plain, section
     from src.app.env import make_env
     from src.app.store import Store
+    from src.rl.curriculum import make_curriculum
     from src.rl.torchrl_env import TorchRLEnv
-    from src.rl.train import apply_curriculum, make_curriculum
+    from src.rl.train import apply_curriculum
     from src.sim.handmodel import load_hand
 
     cfg = compose(f"hand={hand}", f"method={method}", f"paths.outputs={stage_outputs}", "sim=cpu", "device=cpu")
     assert cfg.method.learn
     env = make_env(Store(cfg), B)
     g = torch.Generator().manual_seed(0)
-    apply_curriculum(make_curriculum(cfg.method, int(cfg.rl.max_epochs), env.T - 1), env, 0, g)
+    apply_curriculum(make_curriculum(section(cfg, "method").curriculum, int(cfg.rl.max_epochs), env.T - 1), env, 0, g)
 
     e = plain(cfg.env)
     hand_model = load_hand(cfg.hand)

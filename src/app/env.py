@@ -13,17 +13,17 @@ import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from src.app.config import plain, section
+from src.app.config import section
 from src.app.store import Store
 from src.artifacts import SIDES, Artifact
 from src.data.demo import object_xml
-from src.rl import observations as O
 from src.rl.actions import ActionMap
-from src.rl.env import BimanualEnv, RewardConfig, TerminationConfig
-from src.rl.ppo import PPOConfig
+from src.rl.env import BimanualEnv
+from src.rl.settings import EnvSettings, PPOConfig
 from src.rl.task import TaskData
-from src.settings import typed
 from src.sim.backends import make_backend, resolve_backend
+from src.sim.backends.base import SimBackend
+from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, initial_qpos, object_states
 from src.sim.settings import SimSettings, WarpSettings
 from src.sim.world import compile_scene
@@ -31,27 +31,14 @@ from src.sim.world import compile_scene
 
 def ppo_config(cfg: DictConfig) -> PPOConfig:
     """`rl.ppo` of the composed config."""
-    return section(cfg, "rl.ppo")
-
-
-def reward_config(e: dict[str, Any]) -> RewardConfig:
-    """`env.rewards` of the environment settings `e` (plain values)."""
-    return typed(RewardConfig, e["rewards"], "env.rewards")
-
-
-def termination_config(e: dict[str, Any], support_top: float) -> TerminationConfig:
-    """`env.terminations`, its fall height turned from below the support's top into world z."""
-    t = dict(e["terminations"])
-    limits = (t.pop("max_keypoint_error"), t.pop("max_object_error"), t.pop("max_object_rotation"))
-    t["drop_below"] = support_top - float(t["drop_below"])
-    return typed(TerminationConfig, {**t, "max_errors": limits}, "env.terminations")
+    return section(cfg, "rl").ppo
 
 
 def scene_model(store: Store) -> tuple[mujoco.MjModel, SceneLayout]:
     """The compiled scene of the hand and the demonstration's object, with the configured object controller."""
-    vc = store.cfg.env.virtual_controller
+    vc = section(store.cfg, "env").virtual_controller
     sim = section(store.cfg, "sim")
-    return compile_scene(store.hand(), object_xml(store.demo()), sim, str(vc.kind), float(vc.torque_scale))
+    return compile_scene(store.hand(), object_xml(store.demo()), sim, vc.kind, vc.torque_scale)
 
 
 def warp_sizes(w: WarpSettings) -> dict[str, int | None]:
@@ -71,11 +58,23 @@ def backend_options(sim: SimSettings, device: torch.device, first_qpos: np.ndarr
     return {"device": str(device), **warp_sizes(w), "compile_workers": w.compile_workers, "qpos_init": first_qpos}
 
 
+def assemble(
+    e: EnvSettings, backend: SimBackend, layout: SceneLayout, hand: HandModel, task: TaskData, support_top: float
+) -> BimanualEnv:
+    """The environment of settings `e` around a backend and a task (what `make_env` does once it has them)."""
+    a = e.actions
+    actions = ActionMap.build(hand, task.q_ref_act, a.mode, a.wrist_trans_scale, a.wrist_rot_scale, a.wide_margin)
+    vc = e.virtual_controller
+    terminations = e.terminations.config(support_top)
+    return BimanualEnv(
+        backend, layout, hand, task, actions, e.rewards, terminations, e.observations, vc.kind, vc.impedance
+    )
+
+
 def make_env(store: Store, num_envs: int, device: torch.device | str | None = None) -> BimanualEnv:
     """The environment of (hand, clip, method) with `num_envs` worlds, making missing artifacts."""
     cfg = store.cfg
-    e = plain(cfg.env)
-    sim = section(cfg, "sim")
+    e, sim = section(cfg, "env"), section(cfg, "sim")
     demo, retarget, contacts, hand = store.demo(), store.retarget(), store.contacts(), store.hand()
     model, layout = scene_model(store)
     backend_name = resolve_backend(sim.backend)
@@ -84,24 +83,8 @@ def make_env(store: Store, num_envs: int, device: torch.device | str | None = No
     if backend_name == "warp":
         options = backend_options(sim, dev, first_frame_qpos(model, layout, demo, retarget))
     backend = make_backend(model, num_envs, backend_name, substeps=sim.substeps, **options)
-    task = TaskData.from_artifacts(demo, retarget, contacts, hand, sim.control_dt, backend.device, e["probe_points"])
-    a = e["actions"]
-    actions = ActionMap.build(
-        hand, task.q_ref_act, a["mode"], a["wrist_trans_scale"], a["wrist_rot_scale"], tuple(a["wide_margin"])
-    )
-    vc = e["virtual_controller"]
-    return BimanualEnv(
-        backend,
-        layout,
-        hand,
-        task,
-        actions,
-        reward_config(e),
-        termination_config(e, sim.scene.support.top),
-        O.ObsScales(**e["observations"]),
-        controller=str(vc["kind"]),
-        weld_impedance=float(vc["impedance"]),
-    )
+    task = TaskData.from_artifacts(demo, retarget, contacts, hand, sim.control_dt, backend.device, e.probe_points)
+    return assemble(e, backend, layout, hand, task, sim.scene.support.top)
 
 
 def resolve_device(name: str) -> torch.device:

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from src.app.config import upgrade_run_config
 from src.app.evaluation import evaluate_run
 from src.app.store import Store
 from src.entry import stage_main
@@ -30,7 +31,7 @@ def resolve_target(cfg: DictConfig) -> tuple[DictConfig, Path, Path | None]:
     config = run_dir / "config.yaml"
     if not config.is_file():
         raise StageError(f"{run_dir}: not a run directory (no config.yaml); train first with python -m src.rl.train")
-    run_cfg = OmegaConf.load(config)
+    run_cfg = upgrade_run_config(OmegaConf.load(config))
     run_cfg.eval = cfg.eval
     run_cfg.device = cfg.device
     if run_cfg.method.learn and checkpoint is None:

@@ -37,6 +37,7 @@ from typing import Any
 
 import torch
 
+from src.settings import SettingsError, typed
 from src.sim.virtual_controller import NDOF, Gains
 
 TERMS = ("task", "imitation", "bc", "contact")
@@ -259,3 +260,22 @@ class ManipTransSchedule:
 
     def log(self) -> dict[str, float]:
         return dict(self.last)
+
+
+def make_curriculum(
+    curriculum: dict[str, Any], max_epochs: int, episode_steps: int
+) -> VirtualControllerCurriculum | ManipTransSchedule | None:
+    """The state machine of a method's `curriculum` node (plain values), or None for `type: none`."""
+    c = dict(curriculum)
+    kind = c.pop("type", None)
+    if kind == "none":
+        return None
+    if kind == "virtual_controller":
+        return typed(
+            VirtualControllerCurriculum,
+            {**c, "max_epochs": max_epochs, "episode_steps": episode_steps},
+            "method.curriculum",
+        )
+    if kind == "maniptrans":
+        return typed(ManipTransSchedule, {**c, "max_epochs": max_epochs}, "method.curriculum")
+    raise SettingsError(f"method.curriculum.type '{kind}' is not one of none, virtual_controller, maniptrans")

@@ -17,7 +17,7 @@ ManipTrans curriculum sets its own) also end an episode on the keypoint, object 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import torch
 
@@ -25,6 +25,7 @@ from src.rl import observations as O
 from src.rl import rewards as R
 from src.rl.actions import ActionMap
 from src.rl.conditions import Conditions
+from src.rl.settings import ObsScales, RewardConfig, TerminationConfig
 from src.rl.task import TaskData
 from src.sim.backends.base import SimBackend
 from src.sim.handmodel import HandModel
@@ -33,32 +34,6 @@ from src.sim.virtual_controller import Gains, PDController
 from src.sim.weld_controller import WeldController
 
 REWARD_TERMS = ("task", "imitation", "bc", "contact")
-
-
-@dataclass(frozen=True)
-class RewardConfig:
-    """`env.rewards` (conf/config.yaml holds the values)."""
-
-    weights: dict[str, float]  # task, imitation, bc, contact, action, force
-    task_betas: tuple[float, float, float]  # position [1/m], rotation [1/rad], hinge [1/rad^2]
-    imitation_beta: float  # keypoints [1/m]
-    wrist_betas: tuple[float, float]  # wrist rotation [1/rad], position [1/m]
-    wrist_weight: float  # share of the wrist term in the imitation reward
-    bc_beta: float
-    contact_beta: float  # 1/m
-    contact_dmax: float  # m
-    mask_zero_contact: bool  # a slot where neither hand nor demo touches scores exp(-beta d_max), not 1
-    force_threshold: float  # N
-
-
-@dataclass(frozen=True)
-class TerminationConfig:
-    drop_below: float  # m (world): the object's base under this ends the episode
-    early_task: float  # > 0: the early reset on the summed task reward (see the module docstring)
-    early_interval: int  # steps
-    # > 0 ends an episode whose error exceeds it (0: off): mean keypoint error (m), object position (m) and
-    # rotation (rad). The ManipTrans curriculum sets its own schedule of these (Conditions.limits).
-    max_errors: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -86,9 +61,9 @@ class BimanualEnv:
     actions: ActionMap
     rewards: RewardConfig
     terminations: TerminationConfig
-    scales: O.ObsScales = field(default_factory=O.ObsScales)
-    controller: str = "pd"  # the virtual object controller: pd (the reference's) | weld (legacy)
-    weld_impedance: float = 0.9
+    scales: ObsScales
+    controller: str  # the virtual object controller: pd (the reference's) | weld (legacy)
+    weld_impedance: float  # weld only
     tip_index: tuple[tuple[int, ...], tuple[int, ...]] | None = None  # keypoint indices of the fingertips
 
     def __post_init__(self) -> None:

@@ -19,21 +19,11 @@ Non-finite values become 0 and everything is clipped to +-clip.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import torch
 
 from src import quat
 from src.data.demo import HINGE_AXIS
-
-
-@dataclass(frozen=True)
-class ObsScales:
-    qvel: float = 0.1
-    ang_vel: float = 0.25
-    lin_vel: float = 2.0
-    force: float = 0.01
-    clip: float = 5.0
+from src.rl.settings import ObsScales
 
 
 def top_quat(obj: torch.Tensor) -> torch.Tensor:

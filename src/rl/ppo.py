@@ -26,39 +26,7 @@ from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor, ValueOpe
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-
-@dataclass(frozen=True)
-class PPOConfig:
-    """`rl.ppo` (conf/rl/default.yaml holds the values)."""
-
-    hidden: tuple[int, ...]
-    shared: bool
-    lr: float
-    lr_min: float
-    lr_max: float
-    kl_target: float
-    gamma: float
-    lmbda: float
-    clip: float
-    entropy: float
-    critic_coef: float
-    clip_value: bool
-    epochs: int | str
-    minibatches: int
-    max_grad_norm: float
-    init_log_std: float
-    init_mean_scale: float
-    bounds_coef: float
-    normalize_obs: bool
-    reward_scale: float
-    normalize_value: bool
-    normalize_return: bool
-    clip_obs: float
-
-    def mini_epochs(self, num_envs: int) -> int:
-        if self.epochs == "auto":
-            return max(1, int(5 * num_envs / 4096))
-        return int(self.epochs)
+from src.rl.settings import PPOConfig
 
 
 class RunningNorm(nn.Module):

@@ -22,6 +22,7 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from src.app.config import section
 from src.app.env import make_env, ppo_config
 from src.app.evaluation import evaluate_run, rollout, score
 from src.app.store import Store
@@ -31,33 +32,18 @@ from src.errors import StageError
 from src.rl import checkpoint as ckpt
 from src.rl import signals
 from src.rl.conditions import Conditions
-from src.rl.curriculum import TERMS, ManipTransSchedule, VirtualControllerCurriculum
+from src.rl.curriculum import TERMS, ManipTransSchedule, VirtualControllerCurriculum, make_curriculum
 from src.rl.env import BimanualEnv
 from src.rl.logger import Logger
 from src.rl.ppo import PPO
 from src.rl.rollout import collect, make_buffer, profiled
 from src.runlock import RunLock
-from src.settings import typed
 
 log = logging.getLogger("train")
 
 
 def job_line(cfg: DictConfig) -> str:
     return f"job hand={cfg.hand.name} clip={cfg.clip.name} method={cfg.method.name} seed={cfg.seed}"
-
-
-def make_curriculum(method: DictConfig, max_epochs: int, episode_steps: int):
-    """The method's curriculum state machine, or None."""
-    c = OmegaConf.to_container(method.curriculum, resolve=True)
-    kind = c.pop("type")
-    if kind == "none":
-        return None
-    if kind == "virtual_controller":
-        c.update(max_epochs=max_epochs, episode_steps=episode_steps)
-        return typed(VirtualControllerCurriculum, c, "method.curriculum")
-    if kind == "maniptrans":
-        return typed(ManipTransSchedule, {**c, "max_epochs": max_epochs}, "method.curriculum")
-    raise StageError(f"method.curriculum.type '{kind}' is not one of none, virtual_controller, maniptrans")
 
 
 def apply_curriculum(curriculum, env: BimanualEnv, epoch: int, generator: torch.Generator) -> dict[str, float]:
@@ -108,7 +94,7 @@ class Trainer:
         self.env = make_env(store, int(cfg.rl.num_envs))
         self.ppo = PPO(self.env.obs_dim, self.env.act_dim, self.env.num_envs, ppo_config(cfg), self.env.device)
         self.max_epochs = int(cfg.rl.max_epochs)
-        self.curriculum = make_curriculum(cfg.method, self.max_epochs, self.env.T - 1)
+        self.curriculum = make_curriculum(section(cfg, "method").curriculum, self.max_epochs, self.env.T - 1)
         self.gen = torch.Generator().manual_seed(int(cfg.seed))
         self.iteration, self.env_steps, self.wall = 0, 0, 0.0
         self.setup = 0.0  # s spent before training by every process of this run (artifacts, kernel compiles)
