@@ -327,7 +327,7 @@ def composition_error(e: Exception) -> str:
     cause = e.__cause__
     key = getattr(cause, "full_key", None)
     if isinstance(e, ConfigCompositionException) and key and "not in struct" in str(cause):
-        return f"{key}: no such setting (a typo? --help shows the main ones, --cfg job all; +{key}=... adds a key)"
+        return f"{key}: no such setting (a typo? --help shows the main ones, --cfg job all)"
     first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
     return f"{first} (in the command-line overrides)"
 

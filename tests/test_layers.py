@@ -256,3 +256,19 @@ def test_the_check_catches_each_kind_of_violation(tmp_path):
     allowed = {("src/data/load.py", "src.errors"): "test", ("src/data/gone.py", "src.errors"): "test"}
     assert len(layer_violations(tmp_path, allowed)) == 4
     assert stale_allowances(tmp_path, allowed) == ["src/data/gone.py: no function-level import of src.errors any more"]
+
+
+def test_stage_libraries_take_typed_settings_not_config_nodes():
+    """Only the entry modules, src/app (which types the composed config) and the core config helpers see
+    omegaconf; a stage's library code takes typed settings or plain values."""
+    files, entries, _ = project_imports(ROOT)
+    bad = []
+    for name, path in files.items():
+        if name in entries or layer_of(name) in ("core", "app"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            mods = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            if isinstance(node, ast.ImportFrom) and node.module:
+                mods = [node.module]
+            bad += [f"{path.relative_to(ROOT)}:{node.lineno}" for m in mods if m.split(".")[0] == "omegaconf"]
+    assert not bad, "stage library modules import omegaconf: " + ", ".join(bad)

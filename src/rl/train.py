@@ -23,7 +23,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 from src.app.config import section
-from src.app.env import make_env, ppo_config
+from src.app.env import make_env
 from src.app.evaluation import evaluate_run, rollout, score
 from src.app.store import Store
 from src.artifacts import Provenance, write_text_atomic
@@ -37,6 +37,7 @@ from src.rl.env import BimanualEnv
 from src.rl.logger import Logger
 from src.rl.ppo import PPO
 from src.rl.rollout import collect, make_buffer, profiled
+from src.rl.settings import RLSettings
 from src.runlock import RunLock
 
 log = logging.getLogger("train")
@@ -89,11 +90,12 @@ class Trainer:
     def __init__(self, store: Store, run_dir: Path):
         cfg = store.cfg
         self.store, self.cfg, self.run_dir = store, cfg, run_dir
-        self.best_by = best_rule(cfg.rl)
+        self.rl, self.eval = section(cfg, "rl"), section(cfg, "eval")
+        self.best_by = best_rule(self.rl)
         ckpt.seed_everything(int(cfg.seed))
-        self.env = make_env(store, int(cfg.rl.num_envs))
-        self.ppo = PPO(self.env.obs_dim, self.env.act_dim, self.env.num_envs, ppo_config(cfg), self.env.device)
-        self.max_epochs = int(cfg.rl.max_epochs)
+        self.env = make_env(store, self.rl.num_envs)
+        self.ppo = PPO(self.env.obs_dim, self.env.act_dim, self.env.num_envs, self.rl.ppo, self.env.device)
+        self.max_epochs = self.rl.max_epochs
         self.curriculum = make_curriculum(section(cfg, "method").curriculum, self.max_epochs, self.env.T - 1)
         self.gen = torch.Generator().manual_seed(int(cfg.seed))
         self.iteration, self.env_steps, self.wall = 0, 0, 0.0
@@ -148,7 +150,7 @@ class Trainer:
     def run(self) -> None:
         cfg, env = self.cfg, self.env
         logger = Logger(self.run_dir, cfg.logger, resume_from=self.iteration if self.iteration else None)
-        start, budget = time.perf_counter() - self.wall, 60.0 * float(cfg.rl.max_minutes)
+        start, budget = time.perf_counter() - self.wall, 60.0 * self.rl.max_minutes
         logger.budget(self.max_epochs, budget)  # epoch i/N, elapsed and ETA on the progress line
         if self.resumed_env is None:
             settings = apply_curriculum(self.curriculum, env, self.iteration, self.gen)
@@ -159,7 +161,7 @@ class Trainer:
             settings = self.curriculum.log() if self.curriculum is not None else {}
             env.load_state_dict(self.resumed_env["env"])
             obs = self.resumed_env["obs"].to(env.device)
-        buffer = make_buffer(env, int(cfg.rl.horizon))
+        buffer = make_buffer(env, self.rl.horizon)
         log.info(
             "training %s: %d worlds, obs %d, actions %d, epoch %d of %d",
             self.run_dir,
@@ -171,7 +173,7 @@ class Trainer:
         )
         parts: dict[str, float] = {}  # rl.profile: seconds per part of the collection, per iteration
         stepper, policy, reward_fn = env, self.ppo.act, self.ppo.reward_fn
-        if cfg.rl.get("profile", False):
+        if self.rl.profile:
             stepper, policy, reward_fn = profiled(env, policy, reward_fn, parts)
         while (
             not signals.stop_requested() and self.iteration < self.max_epochs and time.perf_counter() - start < budget
@@ -186,36 +188,36 @@ class Trainer:
             if not all(math.isfinite(v) for v in update.values()):
                 raise StageError(f"iteration {self.iteration}: non-finite PPO losses {update}; stopping (see log.csv)")
             self.iteration += 1
-            self.env_steps += env.num_envs * int(cfg.rl.horizon)
+            self.env_steps += env.num_envs * self.rl.horizon
             row = self._bookkeeping(infos, update, settings)
             settings = row["settings"]
-            self._check_stability(row["unstable"] + row["nonfinite"], env.num_envs * int(cfg.rl.horizon))
+            self._check_stability(row["unstable"] + row["nonfinite"], env.num_envs * self.rl.horizon)
             row.update(
                 iteration=self.iteration,
                 env_steps=self.env_steps,
                 wall_s=time.perf_counter() - start,
                 total_s=self.setup + time.perf_counter() - start,
-                env_steps_per_s=env.num_envs * int(cfg.rl.horizon) / (t1 - t0),
+                env_steps_per_s=env.num_envs * self.rl.horizon / (t1 - t0),
                 time_collect_s=t1 - t0,
                 time_update_s=t2 - t1,
                 **{f"time_{k}_s": v for k, v in parts.items()},
                 **settings,
             )
             self.wall = time.perf_counter() - start
-            every = int(cfg.rl.eval_every)
+            every = self.rl.eval_every
             if every and self.iteration % every == 0:
                 row["add_auc"], row["add_auc_std"] = self.evaluate()
                 if self.best_by == "eval":
                     self._consider_best(row["add_auc"])
             row["time_iteration_s"] = time.perf_counter() - t0  # with bookkeeping, curriculum and evaluation
             logger.log(row)
-            if self.iteration % int(cfg.rl.checkpoint_every) == 0:
+            if self.iteration % self.rl.checkpoint_every == 0:
                 self.save("last")
         self.finished = self.iteration >= self.max_epochs
         if not self.finished:
             log.info(
                 "stopped by rl.max_minutes=%s at epoch %d of %d: re-run with a larger rl.max_minutes to continue",
-                cfg.rl.max_minutes,
+                self.rl.max_minutes,
                 self.iteration,
                 self.max_epochs,
             )
@@ -228,7 +230,7 @@ class Trainer:
     def _check_stability(self, bad: int, world_steps: int) -> None:
         """Stop with a clear error when more than rl.unstable_fraction of the world-steps were unstable (or
         non-finite) in rl.unstable_epochs epochs in a row: the physics has diverged, nothing is learned."""
-        fraction, epochs = float(self.cfg.rl.unstable_fraction), int(self.cfg.rl.unstable_epochs)
+        fraction, epochs = self.rl.unstable_fraction, self.rl.unstable_epochs
         self.unstable_run = self.unstable_run + 1 if bad > fraction * world_steps else 0
         if epochs and self.unstable_run >= epochs:
             raise StageError(
@@ -284,10 +286,10 @@ class Trainer:
 
     def evaluate(self) -> tuple[float, float]:
         if self.eval_env is None:
-            self.eval_env = make_env(self.store, int(self.cfg.eval.episodes))
+            self.eval_env = make_env(self.store, self.eval.episodes)
         e = self.eval_env
         achieved, alive = rollout(e, lambda o: self.ppo.act(o, deterministic=True)[0])
-        auc = score(achieved, alive, e.task.obj, e.task.part_points, float(self.cfg.eval.tau_max))["add_auc"]
+        auc = score(achieved, alive, e.task.obj, e.task.part_points, self.eval.tau_max)["add_auc"]
         return auc.mean().item(), auc.std(unbiased=False).item()
 
     def _write_policy_artifact(self) -> None:
@@ -302,12 +304,12 @@ class Trainer:
         )
 
 
-def best_rule(rl: DictConfig) -> str:
+def best_rule(rl: RLSettings) -> str:
     """`rl.best_by`, checked: what picks `best.pt`."""
-    rule = str(rl.best_by)  # the default lives in conf/rl/default.yaml
+    rule = rl.best_by
     if rule not in ("task", "eval"):
         raise StageError(f"rl.best_by '{rule}' is not one of task, eval")
-    if rule == "eval" and int(rl.eval_every) <= 0:
+    if rule == "eval" and rl.eval_every <= 0:
         raise StageError("rl.best_by=eval picks best.pt by the in-training evaluations: set rl.eval_every > 0")
     return rule
 

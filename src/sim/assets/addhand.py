@@ -13,6 +13,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from src.errors import StageError
 from src.sim.assets import infer
 from src.sim.assets.build import build_hand
@@ -189,8 +191,6 @@ def confirm_list(guesses: list[SideGuess]) -> list[str]:
 def add_hand(name: str, left_urdf: Path, right_urdf: Path, out_root: Path) -> tuple[Path, list[str]]:
     """Write conf/hand/<name>.yaml and assets/hands/<name>/*.xml under `out_root`; return the yaml path and
     what the user must confirm."""
-    from omegaconf import OmegaConf
-
     if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
         raise StageError(f"hand name '{name}' must be lower case letters, digits and '_' (a config file name)")
     yaml_path = out_root / "conf" / "hand" / f"{name}.yaml"
@@ -203,7 +203,7 @@ def add_hand(name: str, left_urdf: Path, right_urdf: Path, out_root: Path) -> tu
     yaml_path.parent.mkdir(parents=True, exist_ok=True)
     yaml_path.write_text(text)
     try:
-        build_hand(OmegaConf.create(text), out_root)
+        build_hand(yaml.safe_load(text), out_root)
     except Exception:
         yaml_path.unlink()  # a half-made hand would show up as a hand option
         raise
