@@ -42,6 +42,7 @@ RULES: tuple[tuple[str, str], ...] = (
     ("seed", "int"),
     ("sim.timestep", "timestep"),
     ("sim.substeps", "positive int"),
+    ("sim.warp.nconmax", "positive int"),
     ("rl.num_envs", "positive int"),
     ("rl.horizon", "positive int"),
     ("rl.max_epochs", "positive int"),

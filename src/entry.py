@@ -30,7 +30,7 @@ from hydra.errors import ConfigCompositionException, MissingConfigException, Ove
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
-from src.app.config import validate
+from src.app.config import LEGACY_METHOD_ENV_KEYS, validate
 from src.artifacts import ArtifactError
 from src.config_checks import ConfigValueError, check
 from src.data.clips import parse_clip
@@ -327,6 +327,9 @@ def composition_error(e: Exception) -> str:
     cause = e.__cause__
     key = getattr(cause, "full_key", None)
     if isinstance(e, ConfigCompositionException) and key and "not in struct" in str(cause):
+        parts = str(key).split(".")
+        if len(parts) > 1 and parts[0] == "method" and parts[1] in LEGACY_METHOD_ENV_KEYS:
+            return f"{key}: no such setting; a method's own {parts[1]} are env.{'.'.join(parts[1:])} now"
         return f"{key}: no such setting (a typo? --help shows the main ones, --cfg job all)"
     first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
     return f"{first} (in the command-line overrides)"

@@ -135,3 +135,17 @@ def test_add_refuses_an_existing_name(tmp_path, toy_urdfs, entry):
     (tmp_path / "conf" / "hand" / "toy.yaml").write_text("name: toy\n")
     r = entry("src.sim.hands", "add", "name=toy", f"left_urdf={left}", f"right_urdf={right}", f"out_root={tmp_path}")
     assert r.returncode == 2 and "already exists" in r.stderr
+
+
+def test_generated_numbers_read_back_as_the_same_floats_in_yaml_and_hydra():
+    """The hand yaml is parsed by PyYAML when `add` builds the hand and by OmegaConf when a run loads it:
+    a float such as 1e-05 must be a float to both (PyYAML wants 1.0e-05)."""
+    import yaml
+    from omegaconf import OmegaConf
+
+    from src.sim.assets.addhand import _number, _scalar
+
+    for v in (1e-5, -2.5e-12, 0.1, 1.5, 123456.789e9):
+        for text in (_scalar(v), _number(v, ".10g")):
+            a, b = yaml.safe_load(f"x: {text}")["x"], OmegaConf.create(f"x: {text}").x
+            assert isinstance(a, float) and a == b == pytest.approx(v, rel=1e-5), text

@@ -172,6 +172,13 @@ def test_sweep_over_a_hyperparameter_runs_and_resumes_every_job(outputs):
         ("method.curriculum.kp_init=1e15", "method.curriculum.kp_init: expected a positive finite number up to 1e6"),
         ("method.curriculum.decay=[0.9,1.5,1]", "method.curriculum.decay.1: expected a number in [0, 1], got 1.5"),
         ("rl.num_envz=4", "rl.num_envz: no such setting"),
+        ("+rl.num_envz=4", "rl.num_envz is not a setting (expected one of best_by, "),
+        ("+env.rewards.beta=3", "env.rewards.beta is not a setting"),
+        (
+            "method.rewards.task_betas=[1,2,3]",
+            "method.rewards: no such setting; a method's own rewards are env.rewards",
+        ),
+        ("sim.warp=null", "sim.warp must be a mapping of settings, got null"),
         ("rl.ppo.lr=[1", "no viable alternative at input '[1'"),
     ],
 )
@@ -320,3 +327,20 @@ def test_training_and_evaluation_show_progress(outputs):
     assert [ln.split(" | ")[0] for ln in its] == ["it 1/3", "it 2/3", "it 3/3"]
     assert all(" elapsed | ETA " in ln for ln in its)
     assert "evaluate best.pt (2 episodes): frame 99/99 (100%)" in r.stderr
+
+
+def test_a_run_checkpointed_before_the_env_group_still_resumes(outputs):
+    """A last.pt whose saved config has the layout from before method presets wrote env.* (no env.name; a
+    method's own settings under method) is the same run: the command goes on instead of refusing it."""
+    r = run_in_process("src.rl.train", *SMOKE, "method=objdex", f"paths.outputs={outputs}", "run.tag=-legacy")
+    assert r.returncode == 0, r.stderr[-2000:]
+    run = Path(r.stdout.strip().splitlines()[-1])
+    state = ckpt.load(run / "last.pt")
+    c = state["config"]
+    del c["env"]["name"]
+    c["method"]["rewards"] = {"weights": dict(c["env"]["rewards"]["weights"]), "task_betas": [1.0, 20.0, 5.0]}
+    c["env"]["rewards"]["task_betas"] = [10.0, 1.0, 5.0]
+    ckpt.save(run / "last.pt", state)
+    again = run_in_process("src.rl.train", *SMOKE, "method=objdex", f"paths.outputs={outputs}", "run.tag=-legacy")
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert "another config" not in again.stderr

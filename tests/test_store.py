@@ -36,3 +36,17 @@ def test_artifact_paths_name_kind_hand_clip_and_key(compose, stage_outputs):
     assert con.path == cache / "contacts" / "allegro" / f"lidbox-0-100-{con.key}.npz"
     assert demo.path.parent == cache / "demo" and demo.path.name.endswith(f"-{demo.key}.npz")
     assert con.provenance.inputs == {"demo": demo.key, "retarget": ret.key}
+
+
+def test_a_given_demo_is_the_demo_of_every_stage(compose, stage_outputs, tmp_path):
+    """`retarget.demo=<file>` replaces the clip's demo for the whole run (retarget, contacts, environment),
+    and names the artifacts after the demo's own clip; a missing file is one clear error."""
+    import pytest
+
+    from src.errors import StageError
+
+    base = Store(compose(f"paths.outputs={stage_outputs}")).demo()
+    store = Store(compose(f"paths.outputs={stage_outputs}", f"retarget.demo={base.path}"))
+    assert store.demo().path == base.path and store.clip_name() == base.meta["clip"]
+    with pytest.raises(StageError, match="retarget.demo: no such file"):
+        Store(compose(f"retarget.demo={tmp_path / 'none.npz'}")).demo()

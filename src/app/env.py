@@ -30,8 +30,8 @@ from src.sim.world import compile_scene
 
 
 def ppo_config(cfg: DictConfig) -> PPOConfig:
-    """`rl.ppo` of the composed config."""
-    return section(cfg, "rl").ppo
+    """`rl.ppo` of the composed config (only it: a run's other `rl` keys do not matter to a policy)."""
+    return section(cfg, "rl.ppo", PPOConfig)
 
 
 def scene_model(store: Store) -> tuple[mujoco.MjModel, SceneLayout]:

@@ -139,7 +139,12 @@ def asset_key(parts: PartMeshes, hinge_range: tuple[float, float], params: Objec
         "top": parts.top.digest(),
         "convex": {k: _mesh_digest(v) for k, v in (parts.convex or {}).items()},
         "hinge_range": [round(float(x), 6) for x in hinge_range],
-        "params": dataclasses.asdict(params),
+        "params": {  # flat, as before the settings were typed (2026-12-23): cached models stay current
+            **dataclasses.asdict(params.physics),
+            "surface_points": params.surface_points,
+            "seed": params.seed,
+            "coacd": dataclasses.asdict(params.coacd),
+        },
     }
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()[:16]
 

@@ -42,7 +42,7 @@ class ActionMap:
     ) -> ActionMap:
         """q_ref_act (T, 2, A) gives the clip's wrist range for the wide limits."""
         if mode not in MODES:
-            raise ValueError(f"method.actions.mode '{mode}' is not one of {', '.join(MODES)}")
+            raise ValueError(f"env.actions.mode '{mode}' is not one of {', '.join(MODES)}")
         dev = q_ref_act.device
         t = lambda x: torch.as_tensor(x, dtype=torch.float32, device=dev)  # noqa: E731
         lower = torch.stack([t(sm.act_lower) for sm in hand.sides])

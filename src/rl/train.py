@@ -22,7 +22,7 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from src.app.config import section
+from src.app.config import section, upgrade_run_config
 from src.app.env import make_env
 from src.app.evaluation import evaluate_run, rollout, score
 from src.app.store import Store
@@ -331,7 +331,8 @@ def prepare_run_dir(cfg: DictConfig, run_dir: Path) -> dict | None:
             state = ckpt.load(last)
         except StageError as e:
             raise StageError(f"{e}; remove it to train this run from the start") from None
-        diff = ckpt.config_difference(state["config"], resolved)
+        saved = OmegaConf.to_container(upgrade_run_config(OmegaConf.create(state["config"])))
+        diff = ckpt.config_difference(saved, resolved)
         if diff:
             raise StageError(
                 f"{run_dir} holds a run with another config ({diff}); pick another run.tag=... or remove the directory"

@@ -82,10 +82,17 @@ def guess_side(urdf: Path, side: str) -> tuple[UrdfRobot, SideGuess]:
 _PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
 
 
+def _number(v: float, spec: str = "g") -> str:
+    """A float as YAML 1.1 reads it back as a float (PyYAML wants a dot before the exponent: 1.0e-05)."""
+    text = format(v, spec)
+    mantissa, e, exponent = text.partition("e")
+    return f"{mantissa}.0e{exponent}" if e and "." not in mantissa else text
+
+
 def _scalar(v: object) -> str:
     if isinstance(v, str):
         return v if _PLAIN.fullmatch(v) and v.lower() not in ("true", "false", "null", "yes", "no") else f'"{v}"'
-    return f"{v:g}" if isinstance(v, float) else str(v)
+    return _number(v) if isinstance(v, float) else str(v)
 
 
 def flow_list(values: list, indent: int, width: int = 110) -> str:
@@ -123,7 +130,7 @@ def side_yaml(g: SideGuess, urdf: str, mjcf: str, keypoint_links: list[str], not
     if g.mimic:
         out.append(line("mimic", ""))
         for child, (parent, mult, off) in g.mimic.items():
-            out.append(f"    {_scalar(child)}: [{_scalar(parent)}, {mult:.10g}, {off:.10g}]")
+            out.append(f"    {_scalar(child)}: [{_scalar(parent)}, {_number(mult, '.10g')}, {_number(off, '.10g')}]")
     else:
         out.append(line("mimic", "{}"))
     out.append(line("tip_links", flow_list(g.tips, 13)))
