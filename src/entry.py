@@ -349,7 +349,7 @@ def _hydra_raises() -> Iterator[None]:
             os.environ["HYDRA_FULL_ERROR"] = before
 
 
-def _prepare(cfg: DictConfig) -> None:
+def _prepare(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
     """Name the run after the command's overrides, check config values (src/config_checks.py), then type
     every section once (src/app/config.py): an unknown or missing key fails by name before anything runs."""
     name_run(cfg, list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else [])
@@ -357,16 +357,21 @@ def _prepare(cfg: DictConfig) -> None:
         check(cfg)
     except ConfigValueError as e:
         raise StageError(str(e)) from None
-    validate(cfg)
+    validate(cfg, own)
 
 
 def stage_main(
-    name: str, description: str, positional: str | None = None, aliases: dict[str, str] | None = None
+    name: str,
+    description: str,
+    positional: str | None = None,
+    aliases: dict[str, str] | None = None,
+    own: tuple[str, ...] = (),
 ) -> Callable[[Callable[[DictConfig], object]], Callable[[], None]]:
     """Make `task` the Hydra main of stage `name`; its return value (a path) is printed last.
 
     `positional`: a config key that takes the first bare command-line argument, e.g. `eval.target` for
     `python -m src.eval.evaluate <run dir>`. `aliases`: short option names, e.g. {"steps": "bench.steps"}.
+    `own`: top-level config nodes the stage adds for its own options (everything else is typed and checked).
     """
 
     def deco(task: Callable[[DictConfig], object]) -> Callable[[], None]:
@@ -374,7 +379,7 @@ def stage_main(
         def run(cfg: DictConfig) -> object:
             logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="[%(name)s] %(message)s", force=True)
             try:
-                _prepare(cfg)
+                _prepare(cfg, own)
                 out = task(cfg)
             except (StageError, ArtifactError, SettingsError) as e:
                 code = getattr(e, "exit_code", 2)

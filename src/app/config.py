@@ -5,6 +5,7 @@ against them."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from omegaconf import DictConfig, OmegaConf
@@ -15,10 +16,29 @@ from src.eval.settings import EvalSettings
 from src.retarget.settings import RetargetSettings
 from src.rl.curriculum import make_curriculum
 from src.rl.settings import EnvSettings, MethodSettings, RLSettings
-from src.settings import typed
-from src.sim.settings import SimSettings
+from src.settings import SettingsError, typed
+from src.sim.settings import BenchSettings, PrebuildSettings, SimSettings
 
 T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class PathSettings:
+    """`paths`."""
+
+    outputs: str
+    cache: str  # stage artifacts and generated assets
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """`run`: where a training run lives (src/rundir.py names it)."""
+
+    tag: str
+    variant: str
+    overrides: tuple[str, ...]
+    dir: str
+
 
 SECTIONS: dict[str, type] = {
     "data": DataSettings,
@@ -29,7 +49,14 @@ SECTIONS: dict[str, type] = {
     "method": MethodSettings,
     "rl": RLSettings,
     "eval": EvalSettings,
+    "bench": BenchSettings,
+    "prebuild": PrebuildSettings,
+    "paths": PathSettings,
+    "run": RunSettings,
 }
+# the top level: the sections, the groups typed by their own code (a hand yaml by src.sim.handmodel, a clip
+# string by src.data.clips, the logger by src.rl.logger) and three values
+TOP_LEVEL = (*SECTIONS, "hand", "clip", "logger", "seed", "dry_run", "device")
 
 
 def plain(node: Any) -> Any:
@@ -42,9 +69,13 @@ def section(cfg: DictConfig, key: str, cls: type[T] | None = None) -> T:
     return typed(cls or SECTIONS[key], plain(OmegaConf.select(cfg, key)), key)
 
 
-def validate(cfg: DictConfig) -> None:
+def validate(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
     """Type every section of a composed config once, as each stage starts: a key that no settings class
-    has (`+rl.foo=1` included) or one that is missing fails here, by name, before anything is built."""
+    has (`+rl.foo=1` included) or one that is missing fails here, by name, before anything is built. `own`:
+    top-level nodes a stage adds for its own options (e.g. `add` of python -m src.sim.hands add)."""
+    unknown = sorted(set(cfg) - set(TOP_LEVEL) - set(own))
+    if unknown:
+        raise SettingsError(f"{unknown[0]} is not a setting (expected one of {', '.join(sorted(TOP_LEVEL))})")
     for key in SECTIONS:
         section(cfg, key)
     make_curriculum(section(cfg, "method").curriculum, section(cfg, "rl").max_epochs, 1)

@@ -65,7 +65,7 @@ TASKS = {"build": _build, "show": _show, "add": _add}
 VERB = "show"
 
 
-@stage_main("hands", "robot hand models: build (URDF -> MJCF), show (PNG + numbers), add (a new hand)")
+@stage_main("hands", "robot hand models: build (URDF -> MJCF), show (PNG + numbers), add (a new hand)", own=("add",))
 def _main(cfg: DictConfig) -> Path:
     logging.getLogger("OpenGL").setLevel(logging.WARNING)  # PyOpenGL's import chatter
     return TASKS[VERB](cfg)

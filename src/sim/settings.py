@@ -66,3 +66,24 @@ class SimSettings:
     def control_dt(self) -> float:
         """s, one control step."""
         return self.timestep * self.substeps
+
+
+@dataclass(frozen=True)
+class BenchSettings:
+    """`bench`: python -m src.sim.bench."""
+
+    num_envs: int
+    steps: int  # control steps timed
+    warmup: int
+    profile: bool
+
+
+@dataclass(frozen=True)
+class PrebuildSettings:
+    """`prebuild`: python -m src.sim.prebuild."""
+
+    arch: int  # CUDA compute capability, e.g. 90
+    sm_count: int
+    format: str  # cubin | ptx
+    cache: str | None
+    threads: int
