@@ -4,15 +4,14 @@
 containers by the entry module. A field whose type is itself a dataclass is built from the nested mapping
 the same way, so a settings class mirrors its YAML node key for key. An unknown or missing key is refused
 with one line naming it (`where` is the node's dotted path, e.g. `sim.scene.support`); lists become
-tuples, and an integer given for a float setting becomes a float. The values live once, in `conf/`;
-settings classes hold no defaults of their own.
+tuples (values are not converted otherwise: provenance keys hash them as the config gives them). The values
+live once, in `conf/`; settings classes hold no defaults of their own.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-import types
 import typing
 from typing import Any, TypeVar
 
@@ -43,24 +42,6 @@ def _value(v: Any) -> Any:
     return tuple(_value(x) for x in v) if isinstance(v, list | tuple) else v
 
 
-def _coerce(annotation: Any, v: Any) -> Any:
-    """`v` as the annotation reads it: an integer where a float is declared becomes that float (so 600 and
-    600.0 are one setting, in provenance keys too), lists become tuples."""
-    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
-    if annotation is float:
-        return float(v) if isinstance(v, int) and not isinstance(v, bool) else v
-    if origin in (types.UnionType, typing.Union):
-        return _coerce(float, v) if float in args and int not in args else _value(v)
-    if origin is tuple and isinstance(v, list | tuple):
-        if len(args) == 2 and args[1] is Ellipsis:
-            return tuple(_coerce(args[0], x) for x in v)
-        if len(args) == len(v):
-            return tuple(_coerce(a, x) for a, x in zip(args, v, strict=True))
-    if origin is dict and isinstance(v, dict) and len(args) == 2:
-        return {k: _coerce(args[1], x) for k, x in v.items()}
-    return _value(v)
-
-
 def typed(cls: type[T], values: dict[str, Any], where: str) -> T:
     """`cls(**values)`, nested dataclasses built from nested mappings, lists turned into tuples."""
     if not isinstance(values, dict):
@@ -79,7 +60,7 @@ def typed(cls: type[T], values: dict[str, Any], where: str) -> T:
     for k, v in values.items():
         sub, optional = _nested(hints[k])
         if sub is None:
-            out[k] = _coerce(hints[k], v)
+            out[k] = _value(v)
         elif v is None and not optional:
             raise SettingsError(f"{where}.{k} must be a mapping of settings, got null")
         else:

@@ -154,19 +154,17 @@ def test_a_run_saved_before_the_env_group_reads_as_today(compose, tmp_path):
     assert section(upgrade_run_config(OmegaConf.load(reference)), "env").virtual_controller.kind == "pd"
 
 
-def test_typed_settings_read_an_integer_as_the_float_it_stands_for(compose):
-    """`data.object.density=600` and `=600.0` are one setting (one provenance key); a required node set to
-    null is refused by name, and so is a pool of contacts that is not a positive integer."""
+def test_typed_settings_keep_values_as_given_and_refuse_null_nodes(compose):
+    """Values reach the settings as the config gives them (an integer stays an integer, so provenance keys
+    hash what they hashed before the settings were typed); a required node set to null is refused by name,
+    and so is a pool of contacts that is not a positive integer."""
     from src.app.config import section
     from src.config_checks import ConfigValueError, check
     from src.settings import SettingsError
 
-    d = section(compose("data.object.density=600"), "data")
-    assert d.object.density == 600.0 and isinstance(d.object.density, float)
-    assert d.object_params == section(compose("data.object.density=600.0"), "data").object_params
-    r = section(compose("env.rewards.task_betas=[1,20,5]", "env.rewards.weights.task=2"), "env").rewards
-    assert r.task_betas == (1.0, 20.0, 5.0) and all(isinstance(b, float) for b in r.task_betas)
-    assert isinstance(r.weights["task"], float)
+    d = section(compose(), "data")
+    assert d.coacd.timeout_s == 180 and isinstance(d.coacd.timeout_s, int)
+    assert d.synthetic.lid_deg == (60, 85) and d.object.density == 500.0
     assert section(compose(), "rl").ppo.epochs == "auto" and section(compose(), "rl").ppo.hidden == (512, 512, 256, 128)
     with pytest.raises(SettingsError, match="sim.warp must be a mapping of settings, got null"):
         section(compose("sim.warp=null"), "sim")

@@ -75,7 +75,7 @@ def validate(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
     top-level nodes a stage adds for its own options (e.g. `add` of python -m src.sim.hands add)."""
     unknown = sorted(set(cfg) - set(TOP_LEVEL) - set(own))
     if unknown:
-        raise SettingsError(f"{unknown[0]} is not a setting (expected one of {', '.join(sorted(TOP_LEVEL))})")
+        raise SettingsError(f"{unknown[0]} is not a setting (expected one of {', '.join(sorted({*TOP_LEVEL, *own}))})")
     for key in SECTIONS:
         section(cfg, key)
     make_curriculum(section(cfg, "method").curriculum, section(cfg, "rl").max_epochs, 1)

@@ -139,8 +139,8 @@ def asset_key(parts: PartMeshes, hinge_range: tuple[float, float], params: Objec
         "top": parts.top.digest(),
         "convex": {k: _mesh_digest(v) for k, v in (parts.convex or {}).items()},
         "hinge_range": [round(float(x), 6) for x in hinge_range],
-        "params": {  # flat, as before the settings were typed (2026-12-23): cached models stay current
-            **dataclasses.asdict(params.physics),
+        "params": {  # flat and with float physics, as before the settings were typed: cached models stay current
+            **{k: float(v) for k, v in dataclasses.asdict(params.physics).items()},
             "surface_points": params.surface_points,
             "seed": params.seed,
             "coacd": dataclasses.asdict(params.coacd),
