@@ -14,6 +14,7 @@ def test_every_group_option_composes_into_the_typed_settings(compose, group):
     """Each option of each group composes, and every node with a settings class (src/app/config.py SECTIONS,
     the terminations, the method's curriculum) matches it key for key: no key unknown, none missing."""
     from src.app.config import SECTIONS, section, validate
+    from src.rl.curriculum import make_curriculum
 
     options = group_options(group)
     assert options, f"conf/{group}/ is empty"
@@ -22,7 +23,8 @@ def test_every_group_option_composes_into_the_typed_settings(compose, group):
         assert cfg[group].name == option
         for key in SECTIONS:
             section(cfg, key)
-        validate(cfg)  # the sections and the method's curriculum
+        validate(cfg)  # every section, and no unknown top-level key
+        make_curriculum(section(cfg, "method").curriculum, int(cfg.rl.max_epochs), 99)
 
 
 def test_defaults_and_overrides(compose):
@@ -81,6 +83,7 @@ def test_every_method_builds_its_settings(compose):
 def test_unknown_settings_are_refused_by_name(compose):
     from src.app.config import section, validate
     from src.app.env import ppo_config
+    from src.rl.curriculum import make_curriculum
     from src.settings import SettingsError
 
     with pytest.raises(SettingsError, match="rl.ppo.minibatchez is not a setting"):
@@ -90,7 +93,8 @@ def test_unknown_settings_are_refused_by_name(compose):
     with pytest.raises(SettingsError, match="eval.episodez is not a setting"):
         validate(compose("+eval.episodez=3"))
     with pytest.raises(SettingsError, match="method.curriculum.decay_rate is not a setting"):
-        validate(compose("+method.curriculum.decay_rate=3"))
+        c = section(compose("+method.curriculum.decay_rate=3"), "method").curriculum
+        make_curriculum(c, 1000, 99)
     with pytest.raises(SettingsError, match="sim.scene.support.hight is not a setting"):
         section(compose("+sim.scene.support.hight=1"), "sim")
     with pytest.raises(SettingsError, match="retarget.position_weights.tips is missing"):

@@ -57,9 +57,9 @@ def test_every_hand_steps_every_learning_method(hand, method, compose, stage_out
     from src.app.config import plain, section
     from src.app.env import make_env
     from src.app.store import Store
+    from src.app.training import apply_curriculum
     from src.rl.curriculum import make_curriculum
     from src.rl.torchrl_env import TorchRLEnv
-    from src.rl.train import apply_curriculum
     from src.sim.handmodel import load_hand
 
     cfg = compose(f"hand={hand}", f"method={method}", f"paths.outputs={stage_outputs}", "sim=cpu", "device=cpu")

@@ -44,6 +44,10 @@ FUNCTION_LEVEL_ALLOWED = {
     ("src/sim/prebuild.py", "src.sim.backends.warp"): (
         "imports warp, which takes its kernel cache folder from WARP_CACHE_PATH; prebuild.cache sets that first"
     ),
+    ("src/rl/train.py", "src.app.training"): (
+        "loads torch, MuJoCo and TorchRL (seconds); taken after the run directory's lock, so a second training"
+        " of the same run is refused before that"
+    ),
     ("src/sim/prebuild.py", "src.sim.backends.warp_compile"): (
         "imports warp, which takes its kernel cache folder from WARP_CACHE_PATH; prebuild.cache sets that first"
     ),

@@ -103,7 +103,7 @@ def test_resumed_run_keeps_the_log_up_to_its_checkpoint(tmp_path):
 
 
 def test_resume_drops_a_best_checkpoint_saved_after_last(tmp_path, caplog):
-    from src.rl.train import _drop_later_best
+    from src.app.training import _drop_later_best
 
     ckpt.save(tmp_path / "best.pt", {"iteration": 7})
     _drop_later_best(tmp_path, 7)

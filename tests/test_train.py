@@ -134,8 +134,8 @@ def test_best_by_eval_keeps_the_checkpoint_of_the_highest_add_auc(outputs):
 def test_best_by_is_checked_before_training():
     from omegaconf import OmegaConf
 
+    from src.app.training import best_rule
     from src.errors import StageError
-    from src.rl.train import best_rule
 
     assert best_rule(OmegaConf.create({"best_by": "eval", "eval_every": 5})) == "eval"
     with pytest.raises(StageError, match="rl.best_by 'ADD' is not one of task, eval"):

@@ -10,11 +10,10 @@ from typing import Any, TypeVar
 
 from omegaconf import DictConfig, OmegaConf
 
-from src.contact.pipeline import ContactSettings
+from src.contact.settings import ContactSettings
 from src.data.settings import DataSettings
 from src.eval.settings import EvalSettings
 from src.retarget.settings import RetargetSettings
-from src.rl.curriculum import make_curriculum
 from src.rl.settings import EnvSettings, MethodSettings, RLSettings
 from src.settings import SettingsError, typed
 from src.sim.settings import BenchSettings, PrebuildSettings, SimSettings
@@ -71,14 +70,14 @@ def section(cfg: DictConfig, key: str, cls: type[T] | None = None) -> T:
 
 def validate(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
     """Type every section of a composed config once, as each stage starts: a key that no settings class
-    has (`+rl.foo=1` included) or one that is missing fails here, by name, before anything is built. `own`:
+    has (`+rl.foo=1` included) or one that is missing fails here, by name, before anything is built (the
+    method's curriculum is typed by `src.rl.curriculum.make_curriculum` as training starts). `own`:
     top-level nodes a stage adds for its own options (e.g. `add` of python -m src.sim.hands add)."""
     unknown = sorted(set(cfg) - set(TOP_LEVEL) - set(own))
     if unknown:
         raise SettingsError(f"{unknown[0]} is not a setting (expected one of {', '.join(sorted({*TOP_LEVEL, *own}))})")
     for key in SECTIONS:
         section(cfg, key)
-    make_curriculum(section(cfg, "method").curriculum, section(cfg, "rl").max_epochs, 1)
 
 
 LEGACY_METHOD_ENV_KEYS = ("actions", "rewards", "terminations", "virtual_controller")

@@ -9,13 +9,13 @@ from __future__ import annotations
 import dataclasses
 import logging
 import time
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from src.artifacts import SIDES, Artifact, Provenance
 from src.contact import approx as A
+from src.contact.settings import ContactSettings
 from src.data.demo import posed_parts
 from src.errors import StageError
 
@@ -36,14 +36,6 @@ def raw_contacts(demo: Artifact, side: str, gamma: float, max_points: int) -> tu
         )
     parts = posed_parts(demo)
     return [A.frame_contacts_from_verts(parts[t], verts[t], gamma, max_points) for t in range(T)], "hand surface"
-
-
-@dataclass(frozen=True)
-class ContactSettings:
-    """`contact` (conf/config.yaml holds the values)."""
-
-    gamma: float  # m, an object surface point this close to the hand surface is in contact
-    max_points: int  # N_c, contact points kept per frame and hand
 
 
 def provenance(settings: ContactSettings, demo: Artifact, retarget: Artifact) -> Provenance:

@@ -41,55 +41,13 @@ import trimesh
 from src.artifacts import canonical_json
 from src.data.meshes import Mesh, cap_holes, is_closed, surface_points, write_obj
 from src.data.rotations import mat_to_quat
+from src.data.settings import CoacdParams, ObjectParams
 from src.errors import StageError
 
 log = logging.getLogger("data.objects")
 BUILDER_VERSION = 1  # bump when the generated model changes for the same inputs
 PART_NAMES = ("bottom", "top")
 REPO_ROOT = Path(__file__).resolve().parents[2]
-
-
-@dataclass(frozen=True)
-class CoacdParams:
-    """`data.coacd` (conf/config.yaml holds the values): CoACD settings, chosen to finish in seconds on 2 cores."""
-
-    threshold: float
-    max_convex_hull: int
-    max_ch_vertex: int
-    preprocess_mode: str
-    preprocess_resolution: int
-    resolution: int
-    mcts_nodes: int
-    mcts_iterations: int
-    mcts_max_depth: int
-    seed: int
-    timeout_s: float
-
-    def run_kwargs(self) -> dict[str, Any]:
-        kw = dataclasses.asdict(self)
-        kw.pop("timeout_s")
-        return {**kw, "decimate": True}
-
-
-@dataclass(frozen=True)
-class ObjectPhysics:
-    """`data.object`: physics of a generated object model."""
-
-    density: float  # kg/m^3
-    min_part_mass: float  # kg
-    friction: float
-    hinge_damping: float  # N m s / rad
-    hinge_armature: float  # kg m^2
-
-
-@dataclass(frozen=True)
-class ObjectParams:
-    """What a generated object model depends on besides its meshes (from conf `data`)."""
-
-    physics: ObjectPhysics
-    coacd: CoacdParams
-    surface_points: int  # P per part
-    seed: int  # of the surface point sampling
 
 
 @dataclass(frozen=True)

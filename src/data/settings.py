@@ -3,9 +3,52 @@ from, how they are played back, and the physics and sampling of the object model
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+from typing import Any
 
-from src.data.objects import CoacdParams, ObjectParams, ObjectPhysics
+
+@dataclass(frozen=True)
+class CoacdParams:
+    """`data.coacd` (conf/config.yaml holds the values): CoACD settings, chosen to finish in seconds on 2 cores."""
+
+    threshold: float
+    max_convex_hull: int
+    max_ch_vertex: int
+    preprocess_mode: str
+    preprocess_resolution: int
+    resolution: int
+    mcts_nodes: int
+    mcts_iterations: int
+    mcts_max_depth: int
+    seed: int
+    timeout_s: float
+
+    def run_kwargs(self) -> dict[str, Any]:
+        kw = dataclasses.asdict(self)
+        kw.pop("timeout_s")
+        return {**kw, "decimate": True}
+
+
+@dataclass(frozen=True)
+class ObjectPhysics:
+    """`data.object`: physics of a generated object model."""
+
+    density: float  # kg/m^3
+    min_part_mass: float  # kg
+    friction: float
+    hinge_damping: float  # N m s / rad
+    hinge_armature: float  # kg m^2
+
+
+@dataclass(frozen=True)
+class ObjectParams:
+    """What a generated object model depends on besides its meshes (from conf `data`)."""
+
+    physics: ObjectPhysics
+    coacd: CoacdParams
+    surface_points: int  # P per part
+    seed: int  # of the surface point sampling
 
 
 @dataclass(frozen=True)

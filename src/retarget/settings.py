@@ -6,9 +6,20 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from src.retarget.solver import LMSettings
-
 GROUPS = ("finger", "wrist_rot", "wrist_trans")
+
+
+@dataclass(frozen=True)
+class LMSettings:
+    """The solver's own constants besides what `retarget.*` sets (iterations, tol, damping)."""
+
+    iterations: int = 20  # at most this many accepted or rejected steps
+    tol: float = 2e-3  # stop when an accepted step lowers the total cost by less than this (relative)
+    damping: float = 1e-3  # initial Marquardt damping (times diag(H) + floor)
+    damping_floor: float = 1e-6  # added to diag(H) in the damping, so joints without influence stay put
+    damping_up: float = 10.0
+    damping_down: float = 0.3
+    max_damping: float = 1e8
 
 
 @dataclass(frozen=True)

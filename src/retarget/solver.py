@@ -20,19 +20,10 @@ from dataclasses import dataclass, field
 
 import torch
 
+from src.retarget.settings import LMSettings
+
 # evaluate(x (T, A)) -> per-frame data cost (T,), gradient (T, A), Gauss-Newton Hessian (T, A, A)
 Evaluate = Callable[[torch.Tensor], tuple[torch.Tensor, torch.Tensor, torch.Tensor]]
-
-
-@dataclass(frozen=True)
-class LMSettings:
-    iterations: int = 20  # at most this many accepted or rejected steps
-    tol: float = 2e-3  # stop when an accepted step lowers the total cost by less than this (relative)
-    damping: float = 1e-3  # initial Marquardt damping (times diag(H) + floor)
-    damping_floor: float = 1e-6  # added to diag(H) in the damping, so joints without influence stay put
-    damping_up: float = 10.0
-    damping_down: float = 0.3
-    max_damping: float = 1e8
 
 
 @dataclass
@@ -136,7 +127,7 @@ def levenberg_marquardt(
     upper: torch.Tensor,
     smooth: torch.Tensor,
     prior: torch.Tensor,
-    settings: LMSettings = LMSettings(),
+    settings: LMSettings,
 ) -> LMResult:
     """Minimise sum_t data_t(x_t) + smoothness + prior over x (T, A) within [lower, upper] (A,).
 
