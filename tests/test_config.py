@@ -101,6 +101,28 @@ def test_unknown_settings_are_refused_by_name(compose):
         section(compose("~retarget.position_weights.tips"), "retarget")
 
 
+def test_unknown_hand_keys_are_refused_by_name(compose):
+    """A hand yaml is read by its own code (src.sim.handmodel, the hand builder), which refuses a key none of
+    them reads, at the top, in a side, or in a nested node, by its dotted name and its yaml."""
+    from src.app.config import plain, validate
+    from src.settings import SettingsError
+    from src.sim.handmodel import load_hand
+    from src.sim.settings import check_keys
+
+    for override, key in [
+        ("+hand.foo=1", "hand.foo"),
+        ("+hand.gains.finger.kq=1", "hand.gains.finger.kq"),
+        ("+hand.left.retarget.origin=x", "hand.left.retarget.origin"),
+        ("+hand.right.tips=[a]", "hand.right.tips"),
+    ]:
+        cfg = compose(override)
+        with pytest.raises(SettingsError, match=rf"^{key} is not a hand setting \(conf/hand/allegro.yaml; expected"):
+            validate(cfg)
+        with pytest.raises(SettingsError, match=rf"^{key} is not"):
+            load_hand(cfg.hand)
+    check_keys(plain(compose().hand))  # the shipped yaml passes
+
+
 def test_sim_presets_inherit(compose):
     for backend in ("warp", "cpu"):
         cfg = compose(f"sim={backend}")

@@ -17,6 +17,7 @@ from src.retarget.settings import RetargetSettings
 from src.rl.settings import EnvSettings, MethodSettings, RLSettings
 from src.settings import SettingsError, typed
 from src.sim.settings import BenchSettings, PrebuildSettings, SimSettings
+from src.sim.settings import check_keys as check_hand_keys
 
 T = TypeVar("T")
 
@@ -72,12 +73,16 @@ def validate(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
     """Type every section of a composed config once, as each stage starts: a key that no settings class
     has (`+rl.foo=1` included) or one that is missing fails here, by name, before anything is built (the
     method's curriculum is typed by `src.rl.curriculum.make_curriculum` as training starts). `own`:
-    top-level nodes a stage adds for its own options (e.g. `add` of python -m src.sim.hands add)."""
+    top-level nodes a stage adds for its own options (e.g. `add` of python -m src.sim.hands add). The hand
+    yaml's keys are checked against the ones its readers know (src.sim.settings.check_keys)."""
     unknown = sorted(set(cfg) - set(TOP_LEVEL) - set(own))
     if unknown:
         raise SettingsError(f"{unknown[0]} is not a setting (expected one of {', '.join(sorted({*TOP_LEVEL, *own}))})")
     for key in SECTIONS:
         section(cfg, key)
+    hand = plain(cfg.get("hand"))
+    if isinstance(hand, dict):
+        check_hand_keys(hand)
 
 
 LEGACY_METHOD_ENV_KEYS = ("actions", "rewards", "terminations", "virtual_controller")

@@ -20,9 +20,9 @@ import numpy as np
 
 from src.artifacts import SIDES
 from src.errors import StageError
+from src.sim.settings import GROUPS, check_keys
 
 REPO = Path(__file__).resolve().parents[2]
-GROUPS = ("finger", "wrist_rot", "wrist_trans")
 
 
 @dataclass(frozen=True)
@@ -285,6 +285,7 @@ def load_side(hand_cfg: Mapping, side: str, root: Path = REPO) -> SideModel:
 def load_hand(hand_cfg: Mapping, root: Path = REPO) -> HandModel:
     """The `HandModel` of a composed `cfg.hand` node (paths relative to `root`, the repository)."""
     hand_cfg = _plain(hand_cfg)
+    check_keys(hand_cfg)
     r = hand_cfg.get("retarget") or {}
     return HandModel(
         name=hand_cfg["name"],

@@ -1,10 +1,15 @@
 """The `sim` config node as typed settings (conf/sim/*.yaml holds the values; `src.settings.typed` builds
 them): physics options shared by both backends, the scene around the hands, extra collision pairs and
-MuJoCo Warp's per-world buffers."""
+MuJoCo Warp's per-world buffers; and the keys a hand yaml (conf/hand/<name>.yaml) may hold."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
+
+from src.artifacts import SIDES
+from src.settings import SettingsError
 
 
 @dataclass(frozen=True)
@@ -87,3 +92,40 @@ class PrebuildSettings:
     format: str  # cubin | ptx
     cache: str | None
     threads: int
+
+
+GROUPS = ("finger", "wrist_rot", "wrist_trans")  # a hand's actuator groups, each with its gains
+# The keys a hand yaml may hold (conf/hand/<name>.yaml), nested nodes with theirs (None: a leaf, or a node
+# checked by its own reader: a side's `mimic` by mimic_of, `build` by src.sim.assets.build.build_settings).
+SIDE_KEYS: dict[str, Any] = {
+    **dict.fromkeys(("mjcf", "urdf", "add_wrist", "wrist_link", "wrist_trans", "wrist_rot", "finger_joints")),
+    **dict.fromkeys(("mimic", "tip_links", "keypoint_links", "collision_links")),
+    "retarget": dict.fromkeys(("origin_link", "target_links", "human_idx")),
+}
+HAND_KEYS: dict[str, Any] = {
+    "name": None,
+    "source": dict.fromkeys(("root", "dir")),
+    "gains": {g: dict.fromkeys(("kp", "kv", "force")) for g in GROUPS},
+    "retarget": dict.fromkeys(("scaling", "low_pass_alpha")),
+    "build": None,
+    **dict.fromkeys(SIDES, SIDE_KEYS),
+}
+
+
+def check_keys(hand_cfg: Mapping, where: str = "hand") -> None:
+    """Refuse a key that no reader of a hand yaml knows (a typo such as `hand.gain` or `+hand.foo=1`), by its
+    dotted name and the file it would come from."""
+
+    def walk(node: Any, schema: dict[str, Any], path: str) -> None:
+        if not isinstance(node, Mapping):
+            return
+        for key, value in node.items():
+            if key not in schema:
+                raise SettingsError(
+                    f"{path}.{key} is not a hand setting (conf/hand/{hand_cfg.get('name')}.yaml; expected one of "
+                    f"{', '.join(schema)})"
+                )
+            if schema[key] is not None:
+                walk(value, schema[key], f"{path}.{key}")
+
+    walk(hand_cfg, HAND_KEYS, where)
