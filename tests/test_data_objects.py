@@ -102,11 +102,16 @@ def test_attach_and_simulate(built):
 
 
 def test_reused_from_cache_and_coacd_cached(built):
-    cache, parts, asset, first = built
+    cache, parts, asset, _ = built
     coacd_files = sorted((cache / "coacd").iterdir())
-    t0 = time.time()
+
+    def stamps() -> dict[str, tuple[int, int]]:  # every file of the object cache: (mtime in ns, size)
+        return {str(p): (p.stat().st_mtime_ns, p.stat().st_size) for p in (cache / "objects").rglob("*")}
+
+    before = stamps()
     again = build_object_asset(parts, (0.0, 1.5), configured(), cache)
-    assert again.folder == asset.folder and time.time() - t0 < 0.5
+    assert again.folder == asset.folder
+    assert stamps() == before  # reused as it is: nothing rebuilt, rewritten or left beside it
     other = build_object_asset(parts, (0.0, 2.0), configured(), cache)  # new model, same hulls
     assert other.folder != asset.folder and other.hull_counts == asset.hull_counts
     assert sorted((cache / "coacd").iterdir()) == coacd_files
