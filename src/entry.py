@@ -255,13 +255,12 @@ STAGES: dict[str, StageHelp] = {
         "python -m src.sim.prebuild hand=allegro clip=lidbox-0-100 prebuild.cache=outputs/kernels",
     ),
 }
-GROUP_NAMES = ("hand", "env", "method", "sim", "rl", "eval", "logger")
 
 
 def _current(cfg: DictConfig | None, key: str) -> str:
     if cfg is None:
         return "?"
-    node = OmegaConf.select(cfg, f"{key}.name" if key in (*GROUP_NAMES, "clip") else key, default="<unset>")
+    node = OmegaConf.select(cfg, f"{key}.name" if key in (*FILE_GROUPS, "clip") else key, default="<unset>")
     return str(OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node)
 
 
@@ -281,7 +280,7 @@ def help_text(name: str, description: str, overrides: list[str]) -> str:
         lines += ["", "options of this command:"] + [f"  {o:26s} {what}" for o, what in h.options]
     lines += ["", "main settings (current value):"]
     lines += [f"  {key + '=' + _current(cfg, key):36s} {what}" for key, what in h.settings]
-    lines += ["", "config groups (group=option):"] + [f"  {g}: {', '.join(group_options(g))}" for g in GROUP_NAMES]
+    lines += ["", "config groups (group=option):"] + [f"  {g}: {', '.join(group_options(g))}" for g in FILE_GROUPS]
     lines += ["  clip: any <obj>-<start>-<end>[-sXX][-uYY], e.g. lidbox-0-100, booklet-0-300"]
     lines += ["", "example:", f"  {h.example}", ""]
     whole = h.module if h.hydra else "src.rl.train"  # every stage composes the same conf/config.yaml

@@ -66,8 +66,3 @@ def typed(cls: type[T], values: dict[str, Any], where: str) -> T:
         else:
             out[k] = None if v is None else typed(sub, v, f"{where}.{k}")
     return cls(**out)
-
-
-def plain(settings: Any) -> dict[str, Any]:
-    """A settings object as nested dicts and lists again (for provenance keys and saved configs)."""
-    return dataclasses.asdict(settings)

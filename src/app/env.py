@@ -36,8 +36,8 @@ def ppo_config(cfg: DictConfig) -> PPOConfig:
 
 def scene_model(store: Store) -> tuple[mujoco.MjModel, SceneLayout]:
     """The compiled scene of the hand and the demonstration's object, with the configured object controller."""
-    vc = section(store.cfg, "env").virtual_controller
-    sim = section(store.cfg, "sim")
+    vc = store.settings("env").virtual_controller
+    sim = store.settings("sim")
     return compile_scene(store.hand(), object_xml(store.demo()), sim, vc.kind, vc.torque_scale)
 
 
@@ -74,7 +74,7 @@ def assemble(
 def make_env(store: Store, num_envs: int, device: torch.device | str | None = None) -> BimanualEnv:
     """The environment of (hand, clip, method) with `num_envs` worlds, making missing artifacts."""
     cfg = store.cfg
-    e, sim = section(cfg, "env"), section(cfg, "sim")
+    e, sim = store.settings("env"), store.settings("sim")
     demo, retarget, contacts, hand = store.demo(), store.retarget(), store.contacts(), store.hand()
     model, layout = scene_model(store)
     backend_name = resolve_backend(sim.backend)

@@ -74,13 +74,17 @@ class Store:
             self._memo[name] = make()
         return self._memo[name]
 
+    def settings(self, key: str) -> Any:
+        """The config node `key` as its settings class, typed once per store (`src.app.config.section`)."""
+        return self._once(f"settings:{key}", lambda: section(self.cfg, key))
+
     # ------------------------------------------------------------------------------------------- kinds
     def hand(self) -> HandModel:
         return self._once("hand", lambda: load_hand(self.cfg.hand))
 
     def demo(self) -> Artifact:
         """`retarget.demo` if set (a demo artifact of your own), else the clip's, built if needed."""
-        return self._once("demo", self._given_demo if self.cfg.retarget.get("demo") else self._clip_demo)
+        return self._once("demo", self._given_demo if self.settings("retarget").demo else self._clip_demo)
 
     def retarget(self) -> Artifact:
         return self._once("retarget", self._retarget)
@@ -90,19 +94,19 @@ class Store:
 
     def clip_name(self) -> str:
         """The clip's name in artifact paths (a given demo's own clip name)."""
-        if self.cfg.retarget.get("demo"):
+        if self.settings("retarget").demo:
             return str(self.demo().meta.get("clip") or self.cfg.clip.name)
         return str(self.cfg.clip.name)
 
     # --------------------------------------------------------------------------------------- builders
     def _given_demo(self) -> Artifact:
-        p = Path(str(self.cfg.retarget.demo))
+        p = Path(str(self.settings("retarget").demo))
         if not p.is_file():
             raise StageError(f"retarget.demo: no such file {p}")
         return artifacts.load(p, "demo")
 
     def _clip_demo(self) -> Artifact:
-        data, dt = section(self.cfg, "data"), section(self.cfg, "sim").control_dt
+        data, dt = self.settings("data"), self.settings("sim").control_dt
         req = data_stage.demo_request(data, data_stage.clip_of(self.cfg.clip), self.cache, dt)
         path = self.path("demo", req.name, req.provenance.key)
 
@@ -116,7 +120,7 @@ class Store:
 
     def _retarget(self) -> Artifact:
         demo, hand = self.demo(), self.hand()
-        settings, sim = section(self.cfg, "retarget"), section(self.cfg, "sim")
+        settings, sim = self.settings("retarget"), self.settings("sim")
         prov = retarget_stage.provenance(plain(self.cfg.hand), settings, sim, demo)
         path = self.path("retarget", self.clip_name(), prov.key, hand.name)
 
@@ -129,7 +133,7 @@ class Store:
 
     def _contacts(self) -> Artifact:
         demo, ret = self.demo(), self.retarget()
-        settings = section(self.cfg, "contact")
+        settings = self.settings("contact")
         prov = contact_stage.provenance(settings, demo, ret)
         path = self.path("contacts", self.clip_name(), prov.key, self.hand().name)
 

@@ -19,7 +19,7 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from src.app.config import section, upgrade_run_config
+from src.app.config import plain, section, upgrade_run_config
 from src.app.env import make_env
 from src.app.evaluation import evaluate_run, rollout, score
 from src.app.store import Store
@@ -118,7 +118,7 @@ class Trainer:
             "curriculum": self.curriculum.state_dict() if self.curriculum is not None else None,
             "rng": ckpt.rng_state(),
             "generator": self.gen.get_state(),
-            "config": OmegaConf.to_container(self.cfg, resolve=True),
+            "config": plain(self.cfg),
             "obs_dim": self.env.obs_dim,
             "act_dim": self.env.act_dim,
         }
@@ -293,7 +293,7 @@ class Trainer:
             n.mean,
             n.var.sqrt(),
             self.env.act_dim,
-            Provenance("train", OmegaConf.to_container(self.cfg, resolve=True)),
+            Provenance("train", plain(self.cfg)),
             {"checkpoints": ["best.pt", "last.pt"], "iteration": self.iteration, "obs_dim": self.env.obs_dim},
         )
 
@@ -317,7 +317,7 @@ def prepare_run_dir(cfg: DictConfig, run_dir: Path) -> dict | None:
     Without `last.pt` the run starts over: what an earlier attempt left (its log, best.pt, policy, evaluations)
     goes, so none of it passes for this run's. A resumed run keeps its log up to the checkpoint (Logger) and
     drops a best.pt saved after it."""
-    resolved = OmegaConf.to_container(cfg, resolve=True)
+    resolved = plain(cfg)
     last = run_dir / "last.pt"
     state = None
     if last.exists():

@@ -6,16 +6,14 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-GROUPS = ("finger", "wrist_rot", "wrist_trans")
-
 
 @dataclass(frozen=True)
 class LMSettings:
     """The solver's own constants besides what `retarget.*` sets (iterations, tol, damping)."""
 
-    iterations: int = 20  # at most this many accepted or rejected steps
-    tol: float = 2e-3  # stop when an accepted step lowers the total cost by less than this (relative)
-    damping: float = 1e-3  # initial Marquardt damping (times diag(H) + floor)
+    iterations: int  # at most this many accepted or rejected steps (retarget.iterations)
+    tol: float  # stop when an accepted step lowers the total cost by less than this, relative (retarget.tol)
+    damping: float  # initial Marquardt damping, times diag(H) + floor (retarget.damping)
     damping_floor: float = 1e-6  # added to diag(H) in the damping, so joints without influence stay put
     damping_up: float = 10.0
     damping_down: float = 0.3

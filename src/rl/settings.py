@@ -134,7 +134,7 @@ class EnvSettings:
 
 @dataclass(frozen=True)
 class MethodSettings:
-    """`method`: its name, whether it learns, and its curriculum (typed by `src.rl.curriculum.make`)."""
+    """`method`: its name, whether it learns, and its curriculum (typed by `src.rl.curriculum.make_curriculum`)."""
 
     name: str
     learn: bool

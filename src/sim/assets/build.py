@@ -17,7 +17,6 @@ from src.errors import StageError
 from src.sim.assets import infer
 from src.sim.assets.urdf import CONVERTER_VERSION, BuildSettings, SideSpec, UrdfRobot, convert, parse_urdf
 from src.sim.handmodel import REPO, _plain, gains_of, mimic_of, resolve
-from src.sim.settings import check_keys
 
 log = logging.getLogger("hands")
 ENV_SRC = "DEXMACHINA_HANDS_SRC"
@@ -41,7 +40,6 @@ def urdf_path(hand_cfg: Mapping, side: str) -> Path:
 def side_spec(hand_cfg: Mapping, side: str) -> SideSpec:
     """What the URDF converter needs to know about one side."""
     hand_cfg = _plain(hand_cfg)
-    check_keys(hand_cfg)
     s = hand_cfg[side]
     return SideSpec(
         side=side,
