@@ -10,6 +10,7 @@ ENTRIES = [
     "src.contact",
     "src.rl.train",
     "src.eval.evaluate",
+    "src.eval.terms",
     "src.eval.heatmap",
     "src.sim.prebuild",
 ]
