@@ -462,6 +462,26 @@ folders:
     startup: solve.txt
     note: Two variants side by side on a fresh machine, after it built the kernels (`solve.txt`, counted into the
       minutes); start both commands together.
+  h100-2026-12-22-reference:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-22'
+    git: e322fde
+    recipe: reference
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=ours seed=0 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=task_aux seed=0 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=objdex seed=0 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=task_aux seed=0 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    budget: 'rl.max_epochs=1000 of 4096 worlds x 16 steps (65.5 M samples) per run, all finished'
+    sharing: 4
+    note: Kernels compiled beforehand on a CPU and loaded. Trained over three device calls with `ops/device/train.sh`
+      (each call resuming from last.pt on the same warm machine); three runs shared the card for epochs 0-374,
+      and four (the short clip's task_aux joining at epoch 374 of the others) from then on. The curriculum's
+      counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800).
   h200-2026-12-22-reference:
     card: NVIDIA H200
     date: '2026-12-22'
@@ -538,19 +558,41 @@ tables:
       - bench-cpu-2026-12-20/bench-64-run2.txt
 
   - id: reference
-    title: The reference's recipe, `ours` on the short clip
+    title: The reference's recipe, one seed per method and clip
     kind: runs
-    question: Does `ours` as the reference release trains it (PD controller, gated curriculum, reference rewards and PPO) lift the short clip's box?
+    question: >-
+      Do `ours`, `task_aux` and `objdex` as the reference release trains them (PD controller, gated curriculum,
+      reference rewards, early reset and PPO) lift the box and follow the clip, at 1000 epochs of 4096 worlds?
     prose: >-
-      One seed, Allegro, 4096 worlds alone on an H200, stopped at epoch 651 of its 1000-epoch budget when the
-      device time ran out. The gains stayed at kp 80 for 420 epochs: the contact gate (mean weighted contact
-      reward of the last 30 reset events >= 0.01) held every decay until the policy learned to touch the box
-      (gate_contact 1e-4 at epoch 50, 0.014 at 440); then the gains fell every 8 epochs, to kp 4.65. With the
-      controller off the last policy scores 0.837, above the 0.8 bar; `task_aux` and `objdex` at this budget,
-      and seeds 1 and 2, are still to run.
+      One seed each, Allegro. The short clip's `ours` ran alone on an H200 and was stopped at epoch 651 of 1000 when
+      the device time ran out: its gains stayed at kp 80 for 420 epochs, until the contact gate (mean weighted
+      contact reward of the last 30 reset events >= 0.01) passed at epoch 440, then fell every 8 epochs to kp 4.65,
+      and with the controller off its last policy scores 0.837. The four H100 runs finished their 1000 epochs and
+      none leaves the floor. `task_aux` and `objdex` never lift the box: their episodes end by the early reset at
+      88-90 of the clip's steps on both clips from epoch 100 on (task reward 0.58-0.61 a step, under the 0.6 a step
+      the early reset asks), with the box near where it starts (6 cm from the demonstration); the replay of the
+      retargeted joints with no controller pushes the box 12 cm off the demonstration by step 55 and its running
+      task reward falls under 0.6 at about step 50 (`python -m src.eval.terms method=task_aux`). The long clip's `ours` held the box with the controller at kp 80 for 800 epochs
+      with no decay: its episodes reached the clip's end (298 of 299 steps) and its task reward rose from 0.64 to
+      0.80, but the contact gate never passed (0.0002-0.002 against 0.01); at epoch 800 the hard stop set the gains
+      to 0, the box fell and the episodes ended early again (86 steps). What the gate asks of the policy, from
+      the kinematic replay of the retargeted joints under the same controller (`python -m src.eval.terms
+      method=ours clip=<clip>`, on a CPU): on the short clip the replayed hands touch the box in 2.3 of the 84
+      (hand, part, link) slots a step where the demonstration has 22.5, 0.24 of them matching, for a weighted
+      contact reward of 0.0067 a step, 1.5x under the gate's 0.01; on the long clip 2.2 against 15.7 slots, 0.32
+      matching, 0.0057 (1.8x under). The retargeted hands sit off the box (fingertip error 58 mm against the
+      human hand on the short clip), so the policy must learn contact the replay does not have before any decay.
     runs:
       - path: h200-2026-12-22-reference/ours-allegro-lidbox-0-100-seed0
-        label: ours, reference recipe, 4096 worlds
+        label: ours, short clip (H200, alone, stopped at epoch 651)
+      - path: h100-2026-12-22-reference/task_aux-allegro-lidbox-0-100-seed0
+        label: task_aux, short clip
+      - path: h100-2026-12-22-reference/objdex-allegro-lidbox-0-100-seed0
+        label: objdex, short clip
+      - path: h100-2026-12-22-reference/ours-allegro-lidbox-0-300-seed0
+        label: ours, long clip
+      - path: h100-2026-12-22-reference/task_aux-allegro-lidbox-0-300-seed0
+        label: task_aux, long clip
 
   - id: time-to-solve
     title: Time to solve the short clip
