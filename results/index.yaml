@@ -569,7 +569,7 @@ tables:
       contact reward of the last 30 reset events >= 0.01) passed at epoch 440, then fell every 8 epochs to kp 4.65,
       and with the controller off its last policy scores 0.837. The four H100 runs finished their 1000 epochs and
       none leaves the floor. `task_aux` and `objdex` never lift the box: their episodes end by the early reset at
-      88-90 of the clip's steps on both clips from epoch 100 on (task reward 0.58-0.61 a step, under the 0.6 a step
+      88-90 of the clip's steps on both clips from epoch 100 on (task reward 0.56-0.61 a step, under the 0.6 a step
       the early reset asks), with the box near where it starts (6 cm from the demonstration); the replay of the
       retargeted joints with no controller pushes the box 12 cm off the demonstration by step 55 and its running
       task reward falls under 0.6 at about step 50 (`python -m src.eval.terms method=task_aux`). The long clip's `ours` held the box with the controller at kp 80 for 800 epochs
