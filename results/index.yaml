@@ -569,19 +569,21 @@ tables:
       contact reward of the last 30 reset events >= 0.01) passed at epoch 440, then fell every 8 epochs to kp 4.65,
       and with the controller off its last policy scores 0.837. The four H100 runs finished their 1000 epochs and
       none leaves the floor. `task_aux` and `objdex` never lift the box: their episodes end by the early reset at
-      88-90 of the clip's steps on both clips from epoch 100 on (task reward 0.56-0.61 a step, under the 0.6 a step
-      the early reset asks), with the box near where it starts (6 cm from the demonstration); the replay of the
-      retargeted joints with no controller pushes the box 12 cm off the demonstration by step 55 and its running
-      task reward falls under 0.6 at about step 50 (`python -m src.eval.terms method=task_aux`). The long clip's `ours` held the box with the controller at kp 80 for 800 epochs
-      with no decay: its episodes reached the clip's end (298 of 299 steps) and its task reward rose from 0.64 to
-      0.80, but the contact gate never passed (0.0002-0.002 against 0.01); at epoch 800 the hard stop set the gains
-      to 0, the box fell and the episodes ended early again (86 steps). What the gate asks of the policy, from
-      the kinematic replay of the retargeted joints under the same controller (`python -m src.eval.terms
-      method=ours clip=<clip>`, on a CPU): on the short clip the replayed hands touch the box in 2.3 of the 84
-      (hand, part, link) slots a step where the demonstration has 22.5, 0.24 of them matching, for a weighted
-      contact reward of 0.0067 a step, 1.5x under the gate's 0.01; on the long clip 2.2 against 15.7 slots, 0.32
-      matching, 0.0057 (1.8x under). The retargeted hands sit off the box (fingertip error 58 mm against the
-      human hand on the short clip), so the policy must learn contact the replay does not have before any decay.
+      87-90 of the clip's steps on both clips from epoch 100 on (task reward 0.56-0.61 a step, under the 0.6 a step
+      the early reset asks), with the box near where it starts (6 cm from the demonstration); the kinematic replay
+      of the retargeted joints with no controller gets no further (its running task reward falls under 0.6 at
+      about step 82 of the short clip; `python -m src.eval.terms method=task_aux`, on a CPU). The long clip's `ours`
+      held the box with the controller at kp 80 for 800 epochs with no decay: its episodes reached the clip's end
+      (298 of 299 steps) and its task reward rose from 0.64 to 0.80, but the contact gate never passed (0.0002-0.002
+      against 0.01); at epoch 800 the hard stop set the gains to 0, the box fell and the episodes ended early again
+      (86 steps). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
+      method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74 and
+      0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
+      demonstration has in contact a step, and over those slots a replayed link is a median 15-16 mm from the box
+      (`gap_mm`). The trained policy's
+      BC reward stayed at 0.15-0.17 against the replay's 1.0: its finger targets (absolute in the hybrid action
+      space, so a zero action is mid-range) never came near the retargeted joints, and it never touched the box
+      where the replay does.
     runs:
       - path: h200-2026-12-22-reference/ours-allegro-lidbox-0-100-seed0
         label: ours, short clip (H200, alone, stopped at epoch 651)

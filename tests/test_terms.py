@@ -20,6 +20,8 @@ def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_output
     for row in rows:
         assert 0.0 <= row["contact"] <= 1.0 and 0.0 <= row["task"] <= 1.0
         assert row["slots_both"] <= min(row["slots_demo"], row["slots_replay"]) + 1e-6
+        assert (row["gap_mm"] != row["gap_mm"]) == (row["slots_demo"] == 0)  # NaN exactly without demo contact
+        assert row["bc"] > 0.999  # the replay's PD targets are the retargeted joints
     assert max(r["slots_demo"] for r in rows) > 0  # the demonstration touches the box
     gates = [ln for ln in r.stdout.splitlines() if ln.startswith("gate ")]
     assert [g.split(":")[0] for g in gates] == ["gate task", "gate imitation", "gate bc", "gate contact"]
