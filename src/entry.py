@@ -203,6 +203,11 @@ STAGES: dict[str, StageHelp] = {
         ),
         "python -m src.eval.squeeze hand=schunk clip=lidbox-0-100 eval.squeeze=[0,0.04,0.08]",
     ),
+    "terms": StageHelp(
+        "src.eval.terms",
+        (_HAND, _CLIP, ("method", "whose training conditions, reward weights and gates the replay meets")),
+        "python -m src.eval.terms method=ours clip=lidbox-0-300",
+    ),
     "heatmap": StageHelp(
         "src.eval.heatmap",
         (

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 
+import pytest
+
 from src.eval.terms import COLUMNS
 
 
@@ -22,6 +24,16 @@ def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_output
         assert row["slots_both"] <= min(row["slots_demo"], row["slots_replay"]) + 1e-6
         assert (row["gap_mm"] != row["gap_mm"]) == (row["slots_demo"] == 0)  # NaN exactly without demo contact
         assert row["bc"] > 0.999  # the replay's PD targets are the retargeted joints
-    assert max(r["slots_demo"] for r in rows) > 0  # the demonstration touches the box
-    gates = [ln for ln in r.stdout.splitlines() if ln.startswith("gate ")]
-    assert [g.split(":")[0] for g in gates] == ["gate task", "gate imitation", "gate bc", "gate contact"]
+    assert max(row["slots_demo"] for row in rows) > 0  # the demonstration touches the box
+    assert max(row["slots_both"] for row in rows) > 0  # and so, somewhere, does the replay: the sensors read
+    gaps = [row["gap_mm"] for row in rows if row["gap_mm"] == row["gap_mm"]]
+    assert gaps and all(-50.0 < g < 200.0 for g in gaps) and min(gaps) < 5.0  # mm; 200: the distance cap
+    gates = {ln.split(":")[0][5:]: ln for ln in r.stdout.splitlines() if ln.startswith("gate ")}
+    assert list(gates) == ["task", "imitation", "bc", "contact", "length"]
+    # the gates read the episodes as the curriculum's deques do: weighted per-step means over the whole clip,
+    # which for episodes that all reach the clip's end are the weights times the steps' means
+    weights = {"task": 1.0, "imitation": 0.3, "bc": 0.3, "contact": 3.0}  # conf/env/default.yaml
+    for k, w in weights.items():
+        got = float(gates[k].split("weighted mean a step ")[1].split()[0])
+        assert got == pytest.approx(w * sum(row[k] for row in rows) / len(rows), abs=2e-4), gates[k]
+    assert "mean episode length 99.0000" in gates["length"] and "passes" in gates["length"]

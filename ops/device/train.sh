@@ -43,16 +43,18 @@ mine config.yaml | xargs -r -n1 dirname | tar czf "$out/runs.tar.gz" --exclude='
 # KEEP_CHECKPOINTS=1: each run of this call whole (checkpoints, log, config; one archive per run, since a
 # file coming back holds at most 16 MiB), so a later session can resume it on a fresh machine: unpack the
 # archives in the project's root (`tar xzf ckpt-N.tar.gz`) and carry outputs/runs/... in the call that
-# trains it again
+# trains it again. Only a call that ends by itself packs them: one cut off at its limit brings none back.
 if [[ -n ${KEEP_CHECKPOINTS:-} ]]; then
   i=0
   for d in $(mine last.pt | xargs -r -n1 dirname | sort -u); do
     # last.pt without the episodes in flight (about 18 kB a world): the resumed run starts fresh episodes
     # with the learner, curriculum and counters it had
-    python -c "import sys, torch; s = torch.load(sys.argv[1] + '/last.pt', weights_only=False); \
-[s.pop(k, None) for k in ('env', 'obs')]; torch.save(s, sys.argv[1] + '/portable.pt')" "$d" || continue
+    python -c "import sys, torch; s = torch.load(sys.argv[1] + '/last.pt', map_location='cpu', weights_only=False); \
+[s.pop(k, None) for k in ('env', 'obs')]; torch.save(s, sys.argv[1] + '/portable.pt')" "$d" \
+      || { rm -f "$d/portable.pt"; continue; }
     i=$((i + 1))
-    tar czf "$out/ckpt-$i.tar.gz" --transform 's#/portable.pt$#/last.pt#' --exclude=policy.npz --exclude=last.pt "$d"
+    # --exclude matches the names on disk, --transform renames in the archive: portable.pt is stored as last.pt
+    tar czf "$out/ckpt-$i.tar.gz" --transform 's#/portable\.pt$#/last.pt#' --exclude=policy.npz --exclude=last.pt "$d"
     rm -f "$d/portable.pt"
   done
 fi

@@ -16,6 +16,7 @@ stays under is one the policy must learn to pass. The last line printed is the C
 from __future__ import annotations
 
 import csv
+import dataclasses
 import logging
 from pathlib import Path
 
@@ -27,8 +28,9 @@ from omegaconf import DictConfig
 from src.app.config import plain
 from src.app.env import make_env
 from src.app.store import Store
+from src.app.training import apply_curriculum
 from src.entry import stage_main
-from src.rl.conditions import Conditions
+from src.errors import StageError
 from src.rl.curriculum import VirtualControllerCurriculum, make_curriculum
 
 log = logging.getLogger("terms")
@@ -69,41 +71,57 @@ def gap_mm(model: mujoco.MjModel, data: mujoco.MjData, slots: list, demo: np.nda
     return 1000.0 * float(np.median(d)) if d else float("nan")
 
 
+@dataclasses.dataclass
+class Replay:
+    rows: list[dict[str, float]]  # per step the means of COLUMNS over the worlds whose episode goes on
+    episode: torch.Tensor  # (B, 4) per world its episode's weighted per-step TERMS, as the curriculum's deques
+    length: torch.Tensor  # (B,) steps each world's episode lasted
+    ends: dict[str, int]  # episodes that ended for each reason (the rest reached the clip's end)
+    curriculum: VirtualControllerCurriculum | None
+
+
 @torch.no_grad()
-def replay_terms(
-    store: Store, worlds: int = WORLDS
-) -> tuple[list[dict[str, float]], VirtualControllerCurriculum | None]:
-    """One replayed episode per world under the training conditions: per step the world means of COLUMNS."""
+def replay_terms(store: Store, worlds: int = WORLDS) -> Replay:
+    """One replayed episode per world under the conditions of training's first epoch, early reset off."""
     cfg = store.cfg
     if cfg.env.actions.mode != "kinematic" or cfg.sim.backend != "cpu":
         raise ValueError("replay_terms needs env.actions.mode=kinematic and sim.backend=cpu (main sets both)")
     env = make_env(store, worlds, "cpu")
+    if env.layout.contacts is None:
+        raise StageError(f"clip {cfg.clip.name}: the scene has no object, so there are no contacts to measure")
     curriculum = make_curriculum(plain(cfg.method.curriculum), int(cfg.rl.max_epochs), env.T - 1)
-    gains = None
-    if isinstance(curriculum, VirtualControllerCurriculum):
-        gains = curriculum.sample(worlds, env.device, torch.Generator().manual_seed(int(cfg.seed)))
-    env.set_conditions(Conditions(gains=gains, early_reset=False))
+    apply_curriculum(curriculum, env, 0, torch.Generator().manual_seed(int(cfg.seed)))  # training's first epoch
+    env.set_conditions(dataclasses.replace(env.conditions, early_reset=False))
     env.reset(torch.ones(worlds, dtype=torch.bool))
     zeros = torch.zeros(worlds, env.act_dim)
     model = env.backend.model
     data, slots = mujoco.MjData(model), slot_geoms(model, env.layout.contacts)
+    ended = torch.zeros(worlds, dtype=torch.bool)
+    episode, length, ends = torch.zeros(worlds, len(TERMS)), torch.zeros(worlds), {}
     rows = []
     for step in range(1, env.T):
         _, _, done, info = env.step(zeros, auto_reset=False)
+        on = ~ended  # (B,) the worlds whose episode this step belongs to
         s, demo = env.read(), env.task.contact_valid[env.t.clamp(max=env.T - 1)]  # (B, 2, N, K) each
-        row = {"step": float(step), **{k: info[k].mean().item() for k in TERMS}}
+        row = {"step": float(step), **{k: info[k][on].mean().item() for k in TERMS}}
         row.update(
-            slots_demo=demo.float().sum((1, 2, 3)).mean().item(),
-            slots_replay=s.contact_valid.float().sum((1, 2, 3)).mean().item(),
-            slots_both=(s.contact_valid & demo).float().sum((1, 2, 3)).mean().item(),
-            gap_mm=_world0_gap(env, model, data, slots, demo[0].cpu().numpy()),
-            err_pos=info["err_pos"].mean().item(),
-            running_task=(env.ep_sums[:, 0] / env.steps.clamp(min=1)).mean().item(),
+            slots_demo=demo[on].float().sum((1, 2, 3)).mean().item(),
+            slots_replay=s.contact_valid[on].float().sum((1, 2, 3)).mean().item(),
+            slots_both=(s.contact_valid & demo)[on].float().sum((1, 2, 3)).mean().item(),
+            gap_mm=_world0_gap(env, model, data, slots, demo[0].cpu().numpy()) if on[0] else float("nan"),
+            err_pos=info["err_pos"][on].mean().item(),
+            running_task=(env.ep_sums[:, 0] / env.steps.clamp(min=1))[on].mean().item(),
         )
         rows.append(row)
-        if done.all():
+        new = done & on
+        episode[new], length[new] = info["episode"][new].float(), info["length"][new].float()
+        for k in (k for k in info if k.startswith("end_")):
+            ends[k[4:]] = ends.get(k[4:], 0) + int((info[k] & new).sum())
+        ended |= new
+        if ended.all():
             break
-    return rows, curriculum if isinstance(curriculum, VirtualControllerCurriculum) else None
+    vc = curriculum if isinstance(curriculum, VirtualControllerCurriculum) else None
+    return Replay(rows, episode, length, ends, vc)
 
 
 def _world0_gap(env, model: mujoco.MjModel, data: mujoco.MjData, slots: list, demo: np.ndarray) -> float:
@@ -117,21 +135,25 @@ def main(cfg: DictConfig) -> Path:
     cfg.env.actions.mode = "kinematic"  # PD targets = the replayed retargeted joints (hybrid: 0 = mid-range fingers)
     cfg.sim.backend = "cpu"  # a few worlds; C MuJoCo also measures the gaps
     store = Store(cfg)
-    rows, curriculum = replay_terms(store)
+    r = replay_terms(store)
+    rows = r.rows
     every = max(1, len(rows) // 10)
     print("  ".join(f"{c:>12}" for c in COLUMNS))
     for row in rows[::every] + rows[-1:]:
         print("  ".join(f"{row[c]:12.4f}" for c in COLUMNS))
-    means = {c: float(np.nanmean([r[c] for r in rows])) for c in COLUMNS}  # gap_mm: steps with demo contact
+    means = {c: float(np.nanmean([row[c] for row in rows])) for c in COLUMNS}  # gap_mm: steps with demo contact
     print("mean " + "  ".join(f"{c}={means[c]:.4f}" for c in COLUMNS[1:]))
-    weights = plain(cfg.env.rewards.weights)
-    if curriculum is not None:
-        for k in TERMS:
-            weighted = float(weights.get(k, 0.0)) * means[k]
-            need = curriculum.thresholds[k]
-            verdict = "passes" if weighted >= need else f"stays under it ({need / max(weighted, 1e-12):.1f}x short)"
-            print(f"gate {k}: weighted mean {weighted:.4f} a step against the threshold {need}: the replay {verdict}")
-    out = Path(cfg.paths.outputs) / "terms" / f"{cfg.hand.name}-{cfg.clip.name}-{cfg.method.name}.csv"
+    ended = ", ".join(f"{k} {n}" for k, n in r.ends.items() if n) or "none"
+    print(f"episodes: {len(r.length)}, {r.length.mean().item():.1f} steps on average; ended early by: {ended}")
+    if r.curriculum is not None:
+        c, weighted = r.curriculum, dict(zip(TERMS, r.episode.mean(0).tolist(), strict=True))
+        gates = [(k, weighted[k], need) for k, need in c.thresholds.items()]
+        gates.append(("length", r.length.mean().item(), c.episode_steps - c.length_slack))
+        for k, got, need in gates:
+            verdict = "passes" if got >= need else f"stays under it ({need / max(got, 1e-12):.1f}x short)"
+            what = "mean episode length" if k == "length" else "weighted mean a step"
+            print(f"gate {k}: {what} {got:.4f} against the threshold {need}: the replay {verdict}")
+    out = Path(cfg.paths.outputs) / "terms" / f"{cfg.hand.name}-{cfg.clip.name}-{cfg.method.name}{cfg.run.tag}.csv"
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(".tmp")
     with tmp.open("w", newline="") as f:
