@@ -581,9 +581,11 @@ tables:
       0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
       demonstration has in contact a step, and over those slots a replayed link is a median 15-16 mm from the box
       (`gap_mm`). The trained policy's
-      BC reward stayed at 0.15-0.17 against the replay's 1.0: its finger targets (absolute in the hybrid action
-      space, so a zero action is mid-range) never came near the retargeted joints, and it never touched the box
-      where the replay does.
+      BC reward stayed at 0.15-0.17 against the replay's 1.0 (its finger targets are absolute in the hybrid action
+      space, so a zero action is mid-range) and it never touched the box where the replay does; the short clip's
+      `ours`, whose gate passed, had the same BC (0.14-0.15) but learned contact (0.014 a step unweighted by epoch
+      500). Exploration is still broad at this budget: the action noise falls from std 1.0 to 0.59-0.80 in 1000
+      epochs (from the logged entropy), where the reference trains 5000.
     runs:
       - path: h200-2026-12-22-reference/ours-allegro-lidbox-0-100-seed0
         label: ours, short clip (H200, alone, stopped at epoch 651)
