@@ -49,9 +49,8 @@ if [[ -n ${KEEP_CHECKPOINTS:-} ]]; then
   for d in $(mine last.pt | xargs -r -n1 dirname | sort -u); do
     # last.pt without the episodes in flight (about 18 kB a world): the resumed run starts fresh episodes
     # with the learner, curriculum and counters it had
-    python -c "import sys, torch; s = torch.load(sys.argv[1] + '/last.pt', map_location='cpu', weights_only=False); \
-[s.pop(k, None) for k in ('env', 'obs')]; torch.save(s, sys.argv[1] + '/portable.pt')" "$d" \
-      || { rm -f "$d/portable.pt"; continue; }
+    python -c "import sys; from pathlib import Path; from src.rl import checkpoint as c; d = Path(sys.argv[1]); \
+s = c.load(d / 'last.pt'); [s.pop(k, None) for k in ('env', 'obs')]; c.save(d / 'portable.pt', s)" "$d" || continue
     i=$((i + 1))
     # --exclude matches the names on disk, --transform renames in the archive: portable.pt is stored as last.pt
     tar czf "$out/ckpt-$i.tar.gz" --transform 's#/portable\.pt$#/last.pt#' --exclude=policy.npz --exclude=last.pt "$d"

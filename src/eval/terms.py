@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import logging
 from pathlib import Path
 
 import mujoco
@@ -25,18 +24,16 @@ import numpy as np
 import torch
 from omegaconf import DictConfig
 
-from src.app.config import plain
 from src.app.env import make_env
 from src.app.store import Store
 from src.app.training import apply_curriculum
+from src.artifacts import atomic_file
 from src.entry import stage_main
 from src.errors import StageError
 from src.rl.curriculum import VirtualControllerCurriculum, make_curriculum
-
-log = logging.getLogger("terms")
+from src.rl.env import REWARD_TERMS as TERMS
 
 WORLDS = 4
-TERMS = ("task", "imitation", "bc", "contact")
 COLUMNS = ("step", *TERMS, "slots_demo", "slots_replay", "slots_both", "gap_mm", "err_pos", "running_task")
 
 
@@ -83,14 +80,13 @@ class Replay:
 @torch.no_grad()
 def replay_terms(store: Store, worlds: int = WORLDS) -> Replay:
     """One replayed episode per world under the conditions of training's first epoch, early reset off."""
-    cfg = store.cfg
-    if cfg.env.actions.mode != "kinematic" or cfg.sim.backend != "cpu":
+    if store.settings("env").actions.mode != "kinematic" or store.settings("sim").backend != "cpu":
         raise ValueError("replay_terms needs env.actions.mode=kinematic and sim.backend=cpu (main sets both)")
     env = make_env(store, worlds, "cpu")
     if env.layout.contacts is None:
-        raise StageError(f"clip {cfg.clip.name}: the scene has no object, so there are no contacts to measure")
-    curriculum = make_curriculum(plain(cfg.method.curriculum), int(cfg.rl.max_epochs), env.T - 1)
-    apply_curriculum(curriculum, env, 0, torch.Generator().manual_seed(int(cfg.seed)))  # training's first epoch
+        raise StageError(f"clip {store.cfg.clip.name}: the scene has no object, so there are no contacts to measure")
+    curriculum = make_curriculum(store.settings("method").curriculum, store.settings("rl").max_epochs, env.T - 1)
+    apply_curriculum(curriculum, env, 0, torch.Generator().manual_seed(int(store.cfg.seed)))  # training's epoch 0
     env.set_conditions(dataclasses.replace(env.conditions, early_reset=False))
     env.reset(torch.ones(worlds, dtype=torch.bool))
     zeros = torch.zeros(worlds, env.act_dim)
@@ -154,13 +150,10 @@ def main(cfg: DictConfig) -> Path:
             what = "mean episode length" if k == "length" else "weighted mean a step"
             print(f"gate {k}: {what} {got:.4f} against the threshold {need}: the replay {verdict}")
     out = Path(cfg.paths.outputs) / "terms" / f"{cfg.hand.name}-{cfg.clip.name}-{cfg.method.name}{cfg.run.tag}.csv"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".tmp")
-    with tmp.open("w", newline="") as f:
+    with atomic_file(out) as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
         w.writerows(rows)
-    tmp.replace(out)
     return out
 
 
