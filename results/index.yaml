@@ -26,7 +26,7 @@ headline:              # README's table: throughput on this card and the compari
   card: NVIDIA H200
   worlds: 16384
   bench_clip: lidbox-0-300
-  grid: comparison
+  grid: reference-seeds
   hand: allegro
 
 folders:
@@ -482,6 +482,35 @@ folders:
       (each call resuming from last.pt on the same warm machine); three runs shared the card for epochs 0-374,
       and four (the short clip's task_aux joining at epoch 374 of the others) from then on. The curriculum's
       counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800).
+  h100-2026-12-22-reference-2:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-22'
+    git: 72f78b6
+    recipe: reference
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=0 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=1 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours seed=2 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=objdex seed=0 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    budget: 'rl.max_epochs=1000 of 4096 worlds x 16 steps (65.5 M samples) per run, all finished'
+    sharing: 4
+    note: Kernels compiled beforehand on a CPU and loaded. The four runs shared the card from the first epoch to the
+      last over three device calls with `ops/device/train.sh` (each call resuming from last.pt on the same warm
+      machine); training loop 1427-1442 s per run, about 182 k samples/s on the card in all. The curriculum's
+      counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800).
+  cpu-2026-12-22-reference-kinematic:
+    card: CPU, 2 cores
+    date: '2026-12-22'
+    git: 72f78b6
+    recipe: reference
+    command:
+    - python -m src.rl.train -m hand=allegro clip=lidbox-0-100,lidbox-0-300 method=kinematic seed=0
+    note: The `kinematic` replay of the retargeted joints (no training) under today's defaults, on the CPU's C
+      MuJoCo twin; 22 s for both clips.
   h200-2026-12-22-reference:
     card: NVIDIA H200
     date: '2026-12-22'
@@ -557,35 +586,60 @@ tables:
       - bench-cpu-2026-12-20/bench-64-run1.txt
       - bench-cpu-2026-12-20/bench-64-run2.txt
 
+  - id: reference-seeds
+    title: The reference's recipe, methods x clips over seeds
+    kind: grid
+    question: >-
+      Do `ours`, `task_aux` and `objdex` as the reference release trains them lift the box and follow the clip, at
+      one budget for every run (1000 epochs of 4096 worlds x 16 steps, 65.5 M samples), and does `ours` beat the
+      baselines most on the long clip?
+    prose: >-
+      Allegro; every run trained 1000 epochs of 4096 worlds x 16 steps (65.5 M samples), four runs sharing an H100
+      (training loop 17-24 minutes a run, about 182-200 k samples/s on the card in all), with the curriculum's
+      counts scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800). A cell is the mean
+      over seeds of each run's best checkpoint (20 deterministic episodes); the short clip's `ours` has three
+      seeds so far, the other cells one. The `kinematic` column is the replay of the retargeted joints under
+      today's defaults, on a CPU. `ours` lifts the short clip's box in two seeds of three (0.777 and 0.742) and
+      stays at the floor in the third (0.350 for its best checkpoint, 0.397 for its last); no seed reaches 0.8.
+      What separates the seeds is when the contact gate opens (mean weighted contact reward of the last 30 reset
+      events >= 0.01): at epoch 427 in seed 0 and 504 in seed 2, after which the gains fell every 8 epochs to kp
+      0.6 and 2.0 by the hard stop; in seed 1 it rose from 0.0001 to 0.0087 by epoch 791 and had not passed when
+      the hard stop set the gains to 0 at epoch 800, so the box fell and the episodes ended by the early reset at
+      88 steps, as the baselines' do. When the gate opens is learned, not set by the scaled counts; the
+      reference's 5000 epochs leave 4000 before the hard stop where these leave 800. `task_aux` and `objdex` stay
+      at the floor on both clips and so does the long clip's `ours`, so `ours` does not beat `task_aux` there
+      (0.130 against 0.132); the run-by-run table says why.
+    folders: [h100-2026-12-22-reference, h100-2026-12-22-reference-2, cpu-2026-12-22-reference-kinematic]
+
   - id: reference
-    title: The reference's recipe, one seed per method and clip
+    title: The reference's recipe, run by run
     kind: runs
     question: >-
       Do `ours`, `task_aux` and `objdex` as the reference release trains them (PD controller, gated curriculum,
       reference rewards, early reset and PPO) lift the box and follow the clip, at 1000 epochs of 4096 worlds?
     prose: >-
-      One seed each, Allegro. The short clip's `ours` ran alone on an H200 and was stopped at epoch 651 of 1000 when
-      the device time ran out: its gains stayed at kp 80 for 420 epochs, until the contact gate (mean weighted
-      contact reward of the last 30 reset events >= 0.01) passed at epoch 440, then fell every 8 epochs to kp 4.65,
-      and with the controller off its last policy scores 0.837. The four H100 runs finished their 1000 epochs and
-      none leaves the floor. `task_aux` and `objdex` never lift the box: their episodes end by the early reset at
-      87-90 of the clip's steps on both clips from epoch 100 on (task reward 0.56-0.61 a step, under the 0.6 a step
-      the early reset asks), with the box near where it starts (6 cm from the demonstration); the kinematic replay
-      of the retargeted joints with no controller gets no further (its running task reward falls under 0.6 at
-      about step 82 of the short clip; `python -m src.eval.terms method=task_aux`, on a CPU). The long clip's `ours`
-      held the box with the controller at kp 80 for 800 epochs with no decay: its episodes reached the clip's end
-      (298 of 299 steps) and its task reward rose from 0.64 to 0.80, but the contact gate never passed (0.0002-0.002
-      against 0.01); at epoch 800 the hard stop set the gains to 0, the box fell and the episodes ended early again
-      (86 steps). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
-      method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74 and
-      0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
+      Allegro; the H100 runs are those of the seeds table above, each with its own row. The short clip's `ours`
+      of an earlier stop ran alone on an H200 and was stopped by the wall-clock cap at epoch 651 when the device
+      time ran out, with kp at 4.65 after 27 decays: with the controller off its last policy scored 0.837; the
+      same seed at the full budget, through the hard stop at epoch 800, scores 0.777. `task_aux` and `objdex`
+      never lift the box: their episodes end by the early reset at 81-91 of the clip's steps on both clips from
+      epoch 100 on (task reward 0.56-0.61 a step, under the 0.6 a step the early reset asks), with the box near
+      where it starts (6-7 cm from the demonstration); the kinematic replay of the retargeted joints with no
+      controller gets no further (its running task reward falls under 0.6 at about step 82 of the short clip;
+      `python -m src.eval.terms method=task_aux`, on a CPU). The long clip's `ours` held the box with the
+      controller at kp 80 for 800 epochs with no decay: its episodes reached the clip's end (298 of 299 steps) and
+      its task reward rose from 0.64 to 0.80, but the contact gate never passed (0.0002-0.002 against 0.01, not
+      rising); at epoch 800 the hard stop set the gains to 0, the box fell and the episodes ended early again (86
+      steps). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
+      method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
+      and 0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
       demonstration has in contact a step, and over those slots a replayed link is a median 15-16 mm from the box
-      (`gap_mm`). The trained policy's
-      BC reward stayed at 0.15-0.17 against the replay's 1.0 (its finger targets are absolute in the hybrid action
-      space, so a zero action is mid-range) and it never touched the box where the replay does; the short clip's
-      `ours`, whose gate passed, had the same BC (0.14-0.15) but learned contact (0.014 a step unweighted by epoch
-      500). Exploration is still broad at this budget: the action noise falls from std 1.0 to 0.59-0.80 in 1000
-      epochs (from the logged entropy), where the reference trains 5000.
+      (`gap_mm`). The trained policies' BC reward stays at 0.09-0.18 against the replay's 1.0 (finger targets are
+      absolute in the hybrid action space, so a zero action is mid-range), in the runs whose gate passed as in
+      those whose gate did not: BC does not separate them, contact does (0.013-0.037 a step unweighted at epoch
+      1000 in the short clip's seeds 0 and 2, never above 0.0017-0.0031 in seed 1 and the long clip's run). Exploration is still
+      broad at this budget: the action noise falls from std 1.0 to 0.59-0.80 in 1000 epochs (from the logged
+      entropy), where the reference trains 5000.
     runs:
       - path: h200-2026-12-22-reference/ours-allegro-lidbox-0-100-seed0
         label: ours, short clip (H200, alone, stopped at epoch 651)
@@ -597,6 +651,14 @@ tables:
         label: ours, long clip
       - path: h100-2026-12-22-reference/task_aux-allegro-lidbox-0-300-seed0
         label: task_aux, long clip
+      - path: h100-2026-12-22-reference-2/ours-allegro-lidbox-0-100-seed0
+        label: ours, short clip, seed 0
+      - path: h100-2026-12-22-reference-2/ours-allegro-lidbox-0-100-seed1
+        label: ours, short clip, seed 1
+      - path: h100-2026-12-22-reference-2/ours-allegro-lidbox-0-100-seed2
+        label: ours, short clip, seed 2
+      - path: h100-2026-12-22-reference-2/objdex-allegro-lidbox-0-300-seed0
+        label: objdex, long clip
 
   - id: time-to-solve
     title: Time to solve the short clip

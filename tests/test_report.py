@@ -15,7 +15,7 @@ from conftest import ROOT, last_line
 from omegaconf import OmegaConf
 
 from src.errors import StageError
-from src.eval import report, results_index, summary
+from src.eval import report, report_tables, results_index, summary
 
 PAGES = ["docs/results.md", "README.md"]
 
@@ -201,3 +201,29 @@ def test_index_errors_name_the_entry_and_the_field(tmp_path, edit, message):
 def test_report_exits_with_one_line_on_a_missing_index(tmp_path, entry):
     r = entry("src.eval.report", f"eval.index={tmp_path / 'none.yaml'}")
     assert r.returncode == 2 and r.stderr.strip().endswith("no such file (the results index; see docs/results.md)")
+
+
+def test_epoch_budgets_name_the_cap_only_where_it_stopped_the_run():
+    cfg = {"method": {"name": "ours"}, "rl": {"max_epochs": 1000, "num_envs": 4096, "horizon": 16, "max_minutes": 4.1}}
+    done, cut = [{"iteration": "999"}, {"iteration": "1000"}], [{"iteration": "651"}]
+    assert report_tables.budget_text(cfg, 4, done) == "1000 epochs x 4096 worlds x 16 steps, 4 sharing"
+    stopped = "1000 epochs x 4096 worlds x 16 steps (stopped at epoch 651 by the 4.1 min cap), alone"
+    assert report_tables.budget_text(cfg, 1, cut) == stopped
+    assert report_tables.budget_text(cfg, 1, []).endswith("(stopped by the 4.1 min cap), alone")  # no log kept
+    assert report_tables.budget_text({"method": {"learn": False}, "rl": {}}, 1, []) == "replay, no training"
+
+
+def test_a_grid_links_its_heatmap_once_drawn_and_otherwise_says_how(tmp_path):
+    res = fabricated(tmp_path)
+    index = results_index.load(res / "index.yaml")
+    cells = next(t for t in index.tables if t.id == "cells")
+    assert report.figure_lines(index, cells) == [
+        "Draw it as a heatmap with `python -m src.eval.heatmap results/grid` (not drawn yet)."
+    ]
+    (res / "grid" / "figures").mkdir()
+    (res / "grid" / "figures" / "heatmap.png").write_bytes(b"png")
+    assert report.figure_lines(index, cells)[-1] == "![ADD-AUC heatmap](../results/grid/figures/heatmap.png)"
+    cells.folders = ["grid/b0", "grid/b1"]  # joined from several folders: its own figures folder
+    joined = "python -m src.eval.heatmap 'eval.sweep_dir=[results/grid/b0,results/grid/b1]' "
+    joined += "eval.figures_dir=results/figures/cells"
+    assert report.figure_lines(index, cells) == [f"Draw it as a heatmap with `{joined}` (not drawn yet)."]

@@ -104,13 +104,21 @@ def table_block(index: Index, table: Table, g: Grid, level: str) -> list[str]:
     lines = [f"{level} {table.title}", "", f"*{table.question}*", "", table.prose, ""]
     lines += caption(index, table, g, commands=not many)
     if many:
-        lines += [
-            "",
-            f"Drawn as a heatmap by `python -m src.eval.heatmap {' '.join('results/' + p for p in table.folders)}`:",
-            "",
-            *[f"![ADD-AUC heatmap](../results/{p}/figures/heatmap.png)" for p in table.folders],
-        ]
+        lines += ["", *figure_lines(index, table)]
     return [*lines, "", *markdown(g), ""]
+
+
+def figure_lines(index: Index, table: Table) -> list[str]:
+    """A grid's heatmap: the command that draws it and, once drawn, the image. One folder keeps its figures
+    inside it (`<folder>/figures/`); those joined from several folders go to `results/figures/<table id>/`."""
+    one = len(table.folders) == 1
+    where = f"{table.folders[0]}/figures" if one else f"figures/{table.id}"
+    dirs = ",".join("results/" + p for p in table.folders)
+    cmd = f"python -m src.eval.heatmap {dirs}" if one else f"python -m src.eval.heatmap 'eval.sweep_dir=[{dirs}]'"
+    cmd += "" if one else f" eval.figures_dir=results/{where}"
+    if not (index.root / where / "heatmap.png").is_file():
+        return [f"Draw it as a heatmap with `{cmd}` (not drawn yet)."]
+    return [f"Drawn as a heatmap by `{cmd}`:", "", f"![ADD-AUC heatmap](../results/{where}/heatmap.png)"]
 
 
 def page(index: Index, grids: dict[str, Grid]) -> str:

@@ -136,16 +136,22 @@ def startup_s(index: Index, f: Folder) -> float:
     raise StageError(f"{path}: no '<what>: <seconds> s' line for the startup named in {index.path}")
 
 
-def budget_text(cfg: dict, sharing: int) -> str:
-    """'1000 epochs x 4096 worlds x 16 steps (4.1 min cap), alone'; a run from before the budget was epochs:
-    '4.93 min x 4096 worlds, 6 sharing'; 'replay, no training' for a method that does not learn."""
+def budget_text(cfg: dict, sharing: int, rows: list[dict]) -> str:
+    """'1000 epochs x 4096 worlds x 16 steps, alone' for a run that trained all its epochs; one that its
+    wall-clock cap (`rl.max_minutes`, a safety net) stopped says where: '... (stopped at epoch 651 by the 4.1 min
+    cap), alone'. A run from before the budget was epochs: '4.93 min x 4096 worlds, 6 sharing'; 'replay, no
+    training' for a method that does not learn. `rows`: the run's log (empty if it kept none)."""
     if not cfg["method"].get("learn", True):
         return "replay, no training"
     rl = cfg["rl"]
     alone = "alone" if sharing == 1 else f"{sharing} sharing"
     if "max_epochs" in rl:
-        cap = f"{rl['max_minutes']:g} min cap"
-        return f"{rl['max_epochs']} epochs x {rl['num_envs']} worlds x {rl['horizon']} steps ({cap}), {alone}"
+        epochs = int(rows[-1]["iteration"]) if rows else None
+        stop = "" if epochs is not None and epochs >= rl["max_epochs"] else " (stopped"
+        if stop:
+            at = "" if epochs is None else f" at epoch {epochs}"
+            stop += f"{at} by the {rl['max_minutes']:g} min cap)"
+        return f"{rl['max_epochs']} epochs x {rl['num_envs']} worlds x {rl['horizon']} steps{stop}, {alone}"
     return f"{rl['max_minutes']:g} min x {rl['num_envs']} worlds, {alone}"
 
 
@@ -205,10 +211,11 @@ def runs_grid(index: Index, table: Table) -> Grid:
         else:
             reached, tail = "-", ["-", "-", *["-"] * len(marks), "-"]
         floor = floors_of(s)
-        g.rows.append([run.label, short_card(f.card), budget_text(cfg, f.sharing), *tail, evaluated, cell(floor)])
+        budget = budget_text(cfg, f.sharing, rows)
+        g.rows.append([run.label, short_card(f.card), budget, *tail, evaluated, cell(floor)])
         g.rows[-1] += [cell(kin.get(key)) if key in kin else "not run", reached]
         g.cards.add(f.card)
-        g.budgets.add(budget_text(cfg, f.sharing))
+        g.budgets.add(budget)
         g.seeds.add(int(cfg["seed"]))
         g.folders.add(f.path)
         if floor is not None:
@@ -263,9 +270,9 @@ def grid_grid(index: Index, table: Table) -> Grid:
                 budgets, cards, floors, other = {}, {}, set(), False
                 for r in runs:
                     run_dir = Path(r["path"]).parent.parent
-                    cfg, _, s = run_files(run_dir)
+                    cfg, log_rows, s = run_files(run_dir)
                     f = index.folder_of(str(run_dir.relative_to(index.root)))
-                    budgets[r["seed"]] = budget_text(cfg, f.sharing)
+                    budgets[r["seed"]] = budget_text(cfg, f.sharing, log_rows)
                     cards[r["seed"]] = short_card(f.card)
                     g.cards.add(f.card)
                     g.budgets.add(budgets[r["seed"]])
