@@ -129,6 +129,13 @@ def test_best_by_eval_keeps_the_checkpoint_of_the_highest_add_auc(outputs):
     best = torch.load(run / "best.pt", weights_only=False)
     assert len(auc) == 4 and best["best"] == pytest.approx(max(auc), abs=1e-5)  # log.csv rounds
     assert best["iteration"] == auc.index(max(auc)) + 1
+    # the final evaluation reused training's evaluation environment: it scores best.pt as a fresh one does
+    final = [ln for ln in r.stdout.splitlines() if ln.startswith("add_auc=")]
+    fresh = run_module("src.eval.evaluate", str(run), "eval.episodes=2")
+    assert fresh.returncode == 0, fresh.stderr[-3000:]
+    again = [ln for ln in fresh.stdout.splitlines() if ln.startswith("add_auc=")]
+    assert len(final) == 1 and final == again
+    assert float(final[0].split("add_auc=")[1].split()[0]) == pytest.approx(max(auc), abs=1e-4)
 
 
 def test_best_by_is_checked_before_training():

@@ -92,11 +92,15 @@ def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.
     return (lambda obs: ppo.act(obs, deterministic=True)[0]), state
 
 
-def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None) -> Path:
-    """Roll out `eval.episodes` episodes, score them, write the eval artifact; return its path."""
-    cfg = store.cfg
-    episodes = int(cfg.eval.episodes)
-    env = make_env(store, episodes)
+def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None, env: BimanualEnv | None = None) -> Path:
+    """Roll out `eval.episodes` episodes, score them, write the eval artifact; return its path. `env`: an
+    environment of that many worlds to reuse (training's evaluation environment), else one is built."""
+    cfg, ev = store.cfg, store.settings("eval")
+    episodes = ev.episodes
+    if env is None:
+        env = make_env(store, episodes)
+    elif env.num_envs != episodes:
+        raise StageError(f"eval.episodes is {episodes}, but the evaluation environment given has {env.num_envs} worlds")
     policy, state = None, {}
     if checkpoint is not None:
         policy, state = load_policy(checkpoint, cfg, episodes, env.device)
@@ -107,7 +111,7 @@ def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None) -> Path:
             )
     what = f"evaluate {checkpoint.name if checkpoint else 'replay'} ({episodes} episodes)"
     achieved, alive = rollout(env, policy, Progress(what, env.T - 1, unit="frame"))
-    s = score(achieved, alive, env.task.obj, env.task.part_points, float(cfg.eval.tau_max), int(cfg.eval.thresholds))
+    s = score(achieved, alive, env.task.obj, env.task.part_points, ev.tau_max, ev.thresholds)
     auc = s["add_auc"]
     mean, std = auc.mean().item(), auc.std(unbiased=False).item()
     name = checkpoint.stem if checkpoint is not None else "kinematic"
@@ -134,12 +138,12 @@ def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None) -> Path:
         "add_auc": mean,
         "add_auc_std": std,
         "episodes": episodes,
-        "tau_max": float(cfg.eval.tau_max),
-        "floor": static_floor(env.task.obj, env.task.part_points, float(cfg.eval.tau_max)),
+        "tau_max": ev.tau_max,
+        "floor": static_floor(env.task.obj, env.task.part_points, ev.tau_max),
     }
     prov = Provenance("eval", {"run": plain(cfg), "checkpoint": meta["checkpoint"]})
     out = artifacts.save(run_dir / "eval" / f"{name}-eval.npz", "eval", arrays, prov, meta)
-    with (run_dir / "eval" / f"{name}-eval.csv").open("w", newline="") as f:
+    with artifacts.atomic_file(run_dir / "eval" / f"{name}-eval.csv") as f:
         w = csv.writer(f)
         w.writerow(["episode", "add_auc", "frames_alive"])
         for i, (a, n) in enumerate(zip(auc.tolist(), alive.sum(1).tolist(), strict=True)):

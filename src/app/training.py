@@ -378,5 +378,5 @@ def train(cfg: DictConfig, run_dir: Path) -> Path:
         with signals.graceful_stop():
             trainer.run()
         signals.raise_if_stopped(trainer.iteration, run_dir)
-    evaluate_run(store, run_dir, run_dir / f"{cfg.eval.checkpoint}.pt")
+    evaluate_run(store, run_dir, run_dir / f"{trainer.eval.checkpoint}.pt", trainer.eval_env)
     return run_dir

@@ -24,7 +24,7 @@ import numpy as np
 import torch
 
 from src import artifacts, quat
-from src.data.rotations import hinge_quat, quat_mul, quat_to_mat
+from src.data.rotations import hinge_quat, quat_mul
 
 PART_NAMES = ("bottom", "top")
 HINGE_AXIS = (0.0, 0.0, -1.0)  # canonical frame, ARCTIC convention
@@ -82,15 +82,6 @@ def part_poses(obj_pos: np.ndarray, obj_quat: np.ndarray, obj_hinge: np.ndarray)
     top_q = quat_mul(bottom_q, hinge_quat(obj_hinge))
     pos = np.stack([obj_pos, obj_pos], axis=-2)  # the hinge passes through the canonical origin
     return pos, np.stack([bottom_q, top_q], axis=-2)
-
-
-def part_points_world(
-    part_points: np.ndarray, obj_pos: np.ndarray, obj_quat: np.ndarray, obj_hinge: np.ndarray
-) -> np.ndarray:
-    """Surface points of both parts in the world: (T, 2, P, 3) from part_points (2, P, 3)."""
-    pos, quat = part_poses(obj_pos, obj_quat, obj_hinge)
-    rot = quat_to_mat(quat)  # (T, 2, 3, 3)
-    return np.einsum("tnij,npj->tnpi", rot, np.asarray(part_points, dtype=np.float64)) + pos[:, :, None, :]
 
 
 def pose_parts(

@@ -20,7 +20,7 @@ from omegaconf import DictConfig  # noqa: E402
 
 from src.app.store import Store  # noqa: E402
 from src.artifacts import Artifact  # noqa: E402
-from src.data.demo import FINGER_CHAINS, load_demo, part_points_world  # noqa: E402
+from src.data.demo import FINGER_CHAINS, load_demo, posed_parts  # noqa: E402
 from src.data.pipeline import clip_of  # noqa: E402
 from src.entry import stage_main  # noqa: E402
 
@@ -52,7 +52,7 @@ def _draw_table(ax) -> None:  # noqa: ANN001 - a matplotlib 3D axes
 def render(demo: Artifact, out: str | os.PathLike, frames: list[int] | None = None) -> Path:
     """Draw `frames` (default: 4 spread over the clip) of a demo artifact side by side."""
     frames = frames or pick_frames(demo["obj_hinge"])
-    pts = part_points_world(demo["part_points"], demo["obj_pos"], demo["obj_quat"], demo["obj_hinge"])  # (T,2,P,3)
+    pts = posed_parts(demo)  # (T, 2, P, 3)
     hands = {s: demo[f"{s}/joints"] for s in ("left", "right")}
     everything = np.concatenate([pts[frames].reshape(-1, 3), *[hands[s][frames].reshape(-1, 3) for s in hands]])
     centre = 0.5 * (everything.min(0) + everything.max(0))

@@ -37,7 +37,6 @@ import torch  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
 from src import quat  # noqa: E402
-from src.app.config import section  # noqa: E402
 from src.app.env import make_env  # noqa: E402
 from src.app.evaluation import evaluation_mode, load_policy  # noqa: E402
 from src.app.store import Store  # noqa: E402
@@ -46,7 +45,6 @@ from src.data.demo import object_xml as demo_object_xml  # noqa: E402
 from src.entry import stage_main  # noqa: E402
 from src.errors import StageError  # noqa: E402
 from src.eval.evaluate import resolve_target  # noqa: E402
-from src.sim.handmodel import load_hand  # noqa: E402
 from src.sim.layout import add_sensors  # noqa: E402
 from src.sim.scene import build_scene  # noqa: E402
 
@@ -75,8 +73,9 @@ def add_ghost(spec: mujoco.MjSpec) -> None:
             )
 
 
-def render_model(env_cfg: DictConfig, object_xml: Path) -> mujoco.MjModel:
-    scene = build_scene(load_hand(env_cfg.hand), object_xml, section(env_cfg, "sim"))
+def render_model(store: Store, object_xml: Path) -> mujoco.MjModel:
+    """The run's scene (the hand model the store loaded for its environment) with the ghost of the demo."""
+    scene = build_scene(store.hand(), object_xml, store.settings("sim"))
     add_sensors(scene)
     add_ghost(scene.spec)
     return scene.compile()
@@ -104,22 +103,18 @@ def frames(model: mujoco.MjModel, qpos: np.ndarray, target: np.ndarray, size: tu
     return out
 
 
-def record_rollout(cfg: DictConfig, checkpoint: Path | None) -> tuple[np.ndarray, np.ndarray, Path]:
+def record_rollout(store: Store, checkpoint: Path | None) -> tuple[np.ndarray, np.ndarray, Path]:
     """One deterministic episode: qpos per frame (T, nq), demo object states (T, 8), object model path."""
-    store = Store(cfg)
     env = make_env(store, 1)
-    policy = load_policy(checkpoint, cfg, 1, env.device)[0] if checkpoint is not None else None
+    policy = load_policy(checkpoint, store.cfg, 1, env.device)[0] if checkpoint is not None else None
     evaluation_mode(env)
     env.reset(torch.ones(1, dtype=torch.bool, device=env.device))
     qpos = [env.backend.qpos[0].double().cpu().numpy().copy()]
     obs = env.observe()
     for _ in range(1, env.T):
         action = policy(obs) if policy is not None else torch.zeros(1, env.act_dim, device=env.device)
-        env._apply(action)  # step without the automatic reset, so the last frame is kept
-        env.backend.step()
-        env.t = env.t + 1
+        obs, *_ = env.step(action, auto_reset=False)  # no automatic reset, so the last frame is kept
         qpos.append(env.backend.qpos[0].double().cpu().numpy().copy())
-        obs = env.observe()
     demo = store.demo()  # the object model the environment was built with
     return np.stack(qpos), env.task.obj.cpu().numpy(), demo_object_xml(demo)
 
@@ -144,8 +139,9 @@ def main(cfg: DictConfig) -> Path:
     if os.environ.get("MUJOCO_GL") == "none":
         raise StageError("no offscreen OpenGL: neither EGL nor OSMesa works here (install libegl1 or libosmesa6)")
     run_cfg, run_dir, checkpoint = resolve_target(cfg)
-    qpos, target, object_xml = record_rollout(run_cfg, checkpoint)
-    model = render_model(run_cfg, object_xml)
+    store = Store(run_cfg)
+    qpos, target, object_xml = record_rollout(store, checkpoint)
+    model = render_model(store, object_xml)
     images = frames(model, qpos, target, (480, 360))
     stem = f"{checkpoint.stem if checkpoint else 'kinematic'}-rollout"
     fps = round(1.0 / (run_cfg.sim.timestep * run_cfg.sim.substeps))  # one frame per control step: real time
