@@ -295,12 +295,13 @@ def save(
 
 
 @contextlib.contextmanager
-def atomic_file(path: Path, mode: str = "w") -> Iterator[IO]:
-    """Open a temp file beside `path`; on success it is renamed onto `path`, on failure removed."""
+def atomic_file(path: Path, mode: str = "w", newline: str | None = None) -> Iterator[IO]:
+    """Open a temp file beside `path`; on success it is renamed onto `path`, on failure removed. `newline` as
+    for `open` (text modes; `""` for the csv module)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, mode) as f:
+        with os.fdopen(fd, mode, newline=newline) as f:
             yield f
         os.replace(tmp, path)
     except BaseException:

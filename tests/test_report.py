@@ -205,11 +205,14 @@ def test_report_exits_with_one_line_on_a_missing_index(tmp_path, entry):
 
 def test_epoch_budgets_name_the_cap_only_where_it_stopped_the_run():
     cfg = {"method": {"name": "ours"}, "rl": {"max_epochs": 1000, "num_envs": 4096, "horizon": 16, "max_minutes": 4.1}}
-    done, cut = [{"iteration": "999"}, {"iteration": "1000"}], [{"iteration": "651"}]
+    done = [{"iteration": "999", "wall_s": "300"}, {"iteration": "1000", "wall_s": "301"}]
     assert report_tables.budget_text(cfg, 4, done) == "1000 epochs x 4096 worlds x 16 steps, 4 sharing"
-    stopped = "1000 epochs x 4096 worlds x 16 steps (stopped at epoch 651 by the 4.1 min cap), alone"
-    assert report_tables.budget_text(cfg, 1, cut) == stopped
-    assert report_tables.budget_text(cfg, 1, []).endswith("(stopped by the 4.1 min cap), alone")  # no log kept
+    capped = "1000 epochs x 4096 worlds x 16 steps (stopped at epoch 651 by the 4.1 min cap), alone"
+    assert report_tables.budget_text(cfg, 1, [{"iteration": "651", "wall_s": "246.1"}]) == capped
+    # stopped before the cap (a signal, a kill): no blame on the cap
+    killed = "1000 epochs x 4096 worlds x 16 steps (stopped at epoch 300), alone"
+    assert report_tables.budget_text(cfg, 1, [{"iteration": "300", "wall_s": "100"}]) == killed
+    assert report_tables.budget_text(cfg, 1, []) == "1000 epochs x 4096 worlds x 16 steps (4.1 min cap), alone"
     assert report_tables.budget_text({"method": {"learn": False}, "rl": {}}, 1, []) == "replay, no training"
 
 
@@ -227,3 +230,19 @@ def test_a_grid_links_its_heatmap_once_drawn_and_otherwise_says_how(tmp_path):
     joined = "python -m src.eval.heatmap 'eval.sweep_dir=[results/grid/b0,results/grid/b1]' "
     joined += "eval.figures_dir=results/figures/cells"
     assert report.figure_lines(index, cells) == [f"Draw it as a heatmap with `{joined}` (not drawn yet)."]
+
+
+def test_a_grid_over_batch_folders_leaves_their_own_readmes(tmp_path):
+    res = fabricated(tmp_path)
+    index = yaml.safe_load((res / "index.yaml").read_text())
+    index["tables"][2]["folders"] = ["grid/b0", "grid/b1"]  # the grid joins two batches, each in the index
+    (res / "index.yaml").write_text(yaml.safe_dump(index, sort_keys=False))
+    (res / "figures" / "cells").mkdir(parents=True)
+    (res / "figures" / "cells" / "heatmap.png").write_bytes(b"png")
+    paths = {"index": str(res / "index.yaml"), "report": str(tmp_path / "r.md"), "headline": None}
+    report.report(OmegaConf.create({"eval": paths | {"readmes": None, "headline_out": None}}))
+    for batch in ("b0", "b1"):
+        readme = (res / "grid" / batch / "README.md").read_text()
+        assert "- command (at that git revision):" in readme and "Batches, one command each" not in readme
+    assert not (res / "grid" / "README.md").exists()  # no grid lists that folder now
+    assert "![ADD-AUC heatmap](../results/figures/cells/heatmap.png)" in (tmp_path / "r.md").read_text()

@@ -135,6 +135,8 @@ def test_best_by_eval_keeps_the_checkpoint_of_the_highest_add_auc(outputs):
     assert fresh.returncode == 0, fresh.stderr[-3000:]
     again = [ln for ln in fresh.stdout.splitlines() if ln.startswith("add_auc=")]
     assert len(final) == 1 and final == again
+    assert "evaluating in the environment of the in-training evaluations (2 worlds)" in r.stderr
+    assert "in-training evaluations" not in fresh.stderr  # the entry builds its own
     assert float(final[0].split("add_auc=")[1].split()[0]) == pytest.approx(max(auc), abs=1e-4)
 
 

@@ -11,6 +11,7 @@ summary that results folders keep (`src/eval/summary.py`, with the clip's floor)
 from __future__ import annotations
 
 import csv
+import logging
 from collections.abc import Callable
 from pathlib import Path
 
@@ -30,6 +31,8 @@ from src.rl import checkpoint as ckpt
 from src.rl.conditions import Conditions
 from src.rl.env import BimanualEnv
 from src.rl.ppo import PPO
+
+log = logging.getLogger("eval")
 
 
 def evaluation_mode(env: BimanualEnv) -> None:
@@ -101,6 +104,8 @@ def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None, env: Bima
         env = make_env(store, episodes)
     elif env.num_envs != episodes:
         raise StageError(f"eval.episodes is {episodes}, but the evaluation environment given has {env.num_envs} worlds")
+    else:
+        log.info("evaluating in the environment of the in-training evaluations (%d worlds)", episodes)
     policy, state = None, {}
     if checkpoint is not None:
         policy, state = load_policy(checkpoint, cfg, episodes, env.device)
@@ -143,7 +148,7 @@ def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None, env: Bima
     }
     prov = Provenance("eval", {"run": plain(cfg), "checkpoint": meta["checkpoint"]})
     out = artifacts.save(run_dir / "eval" / f"{name}-eval.npz", "eval", arrays, prov, meta)
-    with artifacts.atomic_file(run_dir / "eval" / f"{name}-eval.csv") as f:
+    with artifacts.atomic_file(run_dir / "eval" / f"{name}-eval.csv", newline="") as f:
         w = csv.writer(f)
         w.writerow(["episode", "add_auc", "frames_alive"])
         for i, (a, n) in enumerate(zip(auc.tolist(), alive.sum(1).tolist(), strict=True)):

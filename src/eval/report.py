@@ -14,6 +14,7 @@ so a rerun rewrites the same bytes. The last line printed is the report's path.
 from __future__ import annotations
 
 import logging
+import os
 from pathlib import Path
 
 from omegaconf import DictConfig
@@ -100,17 +101,18 @@ def caption(index: Index, table: Table, g: Grid, commands: bool) -> list[str]:
 
 
 def table_block(index: Index, table: Table, g: Grid, level: str) -> list[str]:
-    many = table.kind == "grid"
+    grid = table.kind == "grid"
     lines = [f"{level} {table.title}", "", f"*{table.question}*", "", table.prose, ""]
-    lines += caption(index, table, g, commands=not many)
-    if many:
+    lines += caption(index, table, g, commands=not grid)
+    if grid:
         lines += ["", *figure_lines(index, table)]
     return [*lines, "", *markdown(g), ""]
 
 
-def figure_lines(index: Index, table: Table) -> list[str]:
-    """A grid's heatmap: the command that draws it and, once drawn, the image. One folder keeps its figures
-    inside it (`<folder>/figures/`); those joined from several folders go to `results/figures/<table id>/`."""
+def figure_lines(index: Index, table: Table, page_folder: str | None = None) -> list[str]:
+    """A grid's heatmap: the command that draws it and, once drawn, the image, linked from docs/results.md or
+    (`page_folder`) from the README of that results folder. One folder keeps its figures inside it
+    (`<folder>/figures/`); those joined from several folders go to `results/figures/<table id>/`."""
     one = len(table.folders) == 1
     where = f"{table.folders[0]}/figures" if one else f"figures/{table.id}"
     dirs = ",".join("results/" + p for p in table.folders)
@@ -118,7 +120,8 @@ def figure_lines(index: Index, table: Table) -> list[str]:
     cmd += "" if one else f" eval.figures_dir=results/{where}"
     if not (index.root / where / "heatmap.png").is_file():
         return [f"Draw it as a heatmap with `{cmd}` (not drawn yet)."]
-    return [f"Drawn as a heatmap by `{cmd}`:", "", f"![ADD-AUC heatmap](../results/{where}/heatmap.png)"]
+    link = f"../results/{where}" if page_folder is None else os.path.relpath(where, page_folder)
+    return [f"Drawn as a heatmap by `{cmd}`:", "", f"![ADD-AUC heatmap]({link}/heatmap.png)"]
 
 
 def page(index: Index, grids: dict[str, Grid]) -> str:
@@ -197,7 +200,7 @@ def grid_readme(index: Index, table: Table, g: Grid, folder: str) -> str:
     batches = sorted(p for p in g.folders if p.startswith(folder + "/"))
     lines = [f"# results/{folder}", "", GENERATED, "", table.prose, ""]
     lines += caption(index, table, g, commands=False)
-    lines += ["", "![ADD-AUC heatmap](figures/heatmap.png)", "", *markdown(g), "", "Batches, one command each:", ""]
+    lines += ["", *figure_lines(index, table, folder), "", *markdown(g), "", "Batches, one command each:", ""]
     lines += [
         f"- [{p.removeprefix(folder + '/')}]({p.removeprefix(folder + '/')}/README.md): "
         f"{short_card(index.folders[p].card)}, {index.folders[p].date}"
@@ -257,10 +260,9 @@ def report(cfg: DictConfig) -> Path:
     readmes = Path(str(cfg.eval.readmes)) if cfg.eval.get("readmes") else index.root
     for f in index.folders.values():
         write_text_atomic(readmes / f.path / "README.md", folder_readme(index, f, grids))
-    for t in index.tables:
-        if t.kind == "grid":
-            for folder in t.folders:
-                write_text_atomic(readmes / folder / "README.md", grid_readme(index, t, grids[t.id], folder))
+    for t in index.tables:  # a grid's folder that holds batches gets the grid; a batch keeps its own README
+        for folder in (f for f in t.folders if f not in index.folders) if t.kind == "grid" else ():
+            write_text_atomic(readmes / folder / "README.md", grid_readme(index, t, grids[t.id], folder))
     if cfg.eval.get("headline") and index.headline:
         readme = Path(str(cfg.eval.headline))
         target = Path(str(cfg.eval.headline_out)) if cfg.eval.get("headline_out") else readme

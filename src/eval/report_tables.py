@@ -137,22 +137,27 @@ def startup_s(index: Index, f: Folder) -> float:
 
 
 def budget_text(cfg: dict, sharing: int, rows: list[dict]) -> str:
-    """'1000 epochs x 4096 worlds x 16 steps, alone' for a run that trained all its epochs; one that its
-    wall-clock cap (`rl.max_minutes`, a safety net) stopped says where: '... (stopped at epoch 651 by the 4.1 min
-    cap), alone'. A run from before the budget was epochs: '4.93 min x 4096 worlds, 6 sharing'; 'replay, no
-    training' for a method that does not learn. `rows`: the run's log (empty if it kept none)."""
+    """'1000 epochs x 4096 worlds x 16 steps, alone' for a run that trained all its epochs; one stopped
+    earlier says where, and names its wall-clock cap (`rl.max_minutes`, a safety net) where its training time
+    had reached it: '... (stopped at epoch 651 by the 4.1 min cap), alone'. Without a log: '... (4.1 min cap)'.
+    A run from before the budget was epochs: '4.93 min x 4096 worlds, 6 sharing'; 'replay, no training' for a
+    method that does not learn. `rows`: the run's log (empty if it kept none)."""
     if not cfg["method"].get("learn", True):
         return "replay, no training"
     rl = cfg["rl"]
     alone = "alone" if sharing == 1 else f"{sharing} sharing"
-    if "max_epochs" in rl:
-        epochs = int(rows[-1]["iteration"]) if rows else None
-        stop = "" if epochs is not None and epochs >= rl["max_epochs"] else " (stopped"
-        if stop:
-            at = "" if epochs is None else f" at epoch {epochs}"
-            stop += f"{at} by the {rl['max_minutes']:g} min cap)"
-        return f"{rl['max_epochs']} epochs x {rl['num_envs']} worlds x {rl['horizon']} steps{stop}, {alone}"
-    return f"{rl['max_minutes']:g} min x {rl['num_envs']} worlds, {alone}"
+    if "max_epochs" not in rl:
+        return f"{rl['max_minutes']:g} min x {rl['num_envs']} worlds, {alone}"
+    budget = f"{rl['max_epochs']} epochs x {rl['num_envs']} worlds x {rl['horizon']} steps"
+    cap = f"{rl['max_minutes']:g} min cap"
+    if not rows:
+        return f"{budget} ({cap}), {alone}"
+    last = rows[-1]
+    epochs = int(last["iteration"])
+    if epochs >= rl["max_epochs"]:
+        return f"{budget}, {alone}"
+    capped = last.get("wall_s") and float(last["wall_s"]) >= 60.0 * rl["max_minutes"]
+    return f"{budget} (stopped at epoch {epochs}{f' by the {cap}' if capped else ''}), {alone}"
 
 
 def cell(x: float | None) -> str:

@@ -150,7 +150,7 @@ def main(cfg: DictConfig) -> Path:
             what = "mean episode length" if k == "length" else "weighted mean a step"
             print(f"gate {k}: {what} {got:.4f} against the threshold {need}: the replay {verdict}")
     out = Path(cfg.paths.outputs) / "terms" / f"{cfg.hand.name}-{cfg.clip.name}-{cfg.method.name}{cfg.run.tag}.csv"
-    with atomic_file(out) as f:
+    with atomic_file(out, newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
         w.writerows(rows)
