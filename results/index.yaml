@@ -620,8 +620,8 @@ tables:
     prose: >-
       Allegro; the H100 runs are those of the seeds table above, each with its own row. The short clip's `ours`
       of an earlier stop ran alone on an H200 and was stopped by the wall-clock cap at epoch 651 when the device
-      time ran out, with kp at 4.65 after 27 decays: with the controller off its last policy scored 0.837; the
-      same seed at the full budget, through the hard stop at epoch 800, scores 0.777. `task_aux` and `objdex`
+      time ran out, with kp at 4.65 after 27 decays: with the controller off its last policy scored 0.837;
+      seed 0 run again at the full budget, through the hard stop at epoch 800, scores 0.777. `task_aux` and `objdex`
       never lift the box: their episodes end by the early reset at 81-91 of the clip's steps on both clips from
       epoch 100 on (task reward 0.56-0.61 a step, under the 0.6 a step the early reset asks), with the box near
       where it starts (6-7 cm from the demonstration); the kinematic replay of the retargeted joints with no
