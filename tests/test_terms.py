@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import csv
+from pathlib import Path
 
 import pytest
+from conftest import last_line, run_module
 
 from src.eval.terms import COLUMNS
 
@@ -37,3 +39,27 @@ def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_output
         got = float(gates[k].split("weighted mean a step ")[1].split()[0])
         assert got == pytest.approx(w * sum(row[k] for row in rows) / len(rows), abs=2e-4), gates[k]
     assert "mean episode length 99.0000" in gates["length"] and "passes" in gates["length"]
+
+
+@pytest.mark.slow
+def test_a_trained_policy_gets_its_terms_for_its_mean_and_its_sampled_actions(stage_outputs):
+    args = ("rl=smoke", "method=ours", f"paths.outputs={stage_outputs}", "eval.episodes=2", "run.tag=-terms")
+    r = run_module("src.rl.train", *args)
+    assert r.returncode == 0, r.stderr[-3000:]
+    run = Path(last_line(r.stdout))
+    r = run_module("src.eval.terms", f"eval.target={run}", f"paths.outputs={stage_outputs}")
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = Path(last_line(r.stdout))
+    assert out.name == "allegro-lidbox-0-100-ours-seed0-terms-best-sampled.csv"
+    runs = {}
+    for mode in ("mean", "sampled"):
+        assert f"== best.pt's {mode} actions" in r.stdout
+        with (out.parent / f"allegro-lidbox-0-100-ours-seed0-terms-best-{mode}.csv").open() as f:
+            runs[mode] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        assert [row["step"] for row in runs[mode]] == list(range(1, 100))  # early reset off: the whole clip
+        assert all(0.0 <= row["bc"] <= 1.0 and 0.0 <= row["contact"] <= 1.0 for row in runs[mode])
+    gates = [ln for ln in r.stdout.splitlines() if ln.startswith("gate ")]
+    assert len(gates) == 10 and all("best.pt's" in ln for ln in gates)  # 5 gates for each of the two
+    # the policy's own hybrid actions, not the replay's targets; noise (std 1 after 3 epochs) moves them
+    assert max(row["bc"] for row in runs["mean"]) < 0.99
+    assert any(abs(a["bc"] - b["bc"]) > 1e-3 for a, b in zip(runs["mean"], runs["sampled"], strict=True))

@@ -87,11 +87,17 @@ def score(
     }
 
 
-def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.device):
-    """The deterministic policy of a checkpoint: obs (E, O) -> action (E, A)."""
+def load_ppo(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.device) -> tuple[PPO, dict]:
+    """A checkpoint's learner (`act` samples actions, or gives their mean with `deterministic=True`) and state."""
     state = ckpt.load(checkpoint, device)
     ppo = PPO(state["obs_dim"], state["act_dim"], num_envs, ppo_config(cfg), device)
     ppo.load_state_dict(state["ppo"])
+    return ppo, state
+
+
+def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.device):
+    """The deterministic policy of a checkpoint: obs (E, O) -> action (E, A)."""
+    ppo, state = load_ppo(checkpoint, cfg, num_envs, device)
     return (lambda obs: ppo.act(obs, deterministic=True)[0]), state
 
 

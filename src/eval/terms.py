@@ -11,12 +11,17 @@ error; and the running mean of the task reward that the early reset compares wit
 The last lines compare the weighted means with the curriculum's decay thresholds: a gate the replay itself
 stays under is one the policy must learn to pass. The last line printed is the CSV of the steps, in
 `<paths.outputs>/terms/`.
+
+`eval.target=<run dir or checkpoint>` measures a trained policy instead, under the same first-epoch conditions
+and with its run's own method, actions and rewards: once with the mean of its actions and once with actions
+sampled as in training (seeded by the run's seed), a CSV for each.
 """
 
 from __future__ import annotations
 
 import csv
 import dataclasses
+from collections.abc import Callable
 from pathlib import Path
 
 import mujoco
@@ -25,15 +30,18 @@ import torch
 from omegaconf import DictConfig
 
 from src.app.env import make_env
+from src.app.evaluation import load_ppo
 from src.app.store import Store
 from src.app.training import apply_curriculum
 from src.artifacts import atomic_file
 from src.entry import stage_main
 from src.errors import StageError
+from src.eval.evaluate import resolve_target
 from src.rl.curriculum import VirtualControllerCurriculum, make_curriculum
 from src.rl.env import REWARD_TERMS as TERMS
 
 WORLDS = 4
+Policy = Callable[[torch.Tensor], torch.Tensor]  # observations (B, O) -> actions (B, A)
 COLUMNS = ("step", *TERMS, "slots_demo", "slots_replay", "slots_both", "gap_mm", "err_pos", "running_task")
 
 
@@ -78,10 +86,11 @@ class Replay:
 
 
 @torch.no_grad()
-def replay_terms(store: Store, worlds: int = WORLDS) -> Replay:
-    """One replayed episode per world under the conditions of training's first epoch, early reset off."""
-    if store.settings("env").actions.mode != "kinematic" or store.settings("sim").backend != "cpu":
-        raise ValueError("replay_terms needs env.actions.mode=kinematic and sim.backend=cpu (main sets both)")
+def replay_terms(store: Store, worlds: int = WORLDS, act: Policy | None = None) -> Replay:
+    """One episode per world under the conditions of training's first epoch, early reset off: the replay of
+    the retargeted joints (`act` None: zero actions in the kinematic action mode) or a policy's actions."""
+    if store.settings("sim").backend != "cpu" or (act is None and store.settings("env").actions.mode != "kinematic"):
+        raise ValueError("replay_terms needs sim.backend=cpu, and env.actions.mode=kinematic for the replay")
     env = make_env(store, worlds, "cpu")
     if env.layout.contacts is None:
         raise StageError(f"clip {store.cfg.clip.name}: the scene has no object, so there are no contacts to measure")
@@ -89,14 +98,14 @@ def replay_terms(store: Store, worlds: int = WORLDS) -> Replay:
     apply_curriculum(curriculum, env, 0, torch.Generator().manual_seed(int(store.cfg.seed)))  # training's epoch 0
     env.set_conditions(dataclasses.replace(env.conditions, early_reset=False))
     env.reset(torch.ones(worlds, dtype=torch.bool))
-    zeros = torch.zeros(worlds, env.act_dim)
+    zeros, obs = torch.zeros(worlds, env.act_dim), env.observe()
     model = env.backend.model
     data, slots = mujoco.MjData(model), slot_geoms(model, env.layout.contacts)
     ended = torch.zeros(worlds, dtype=torch.bool)
     episode, length, ends = torch.zeros(worlds, len(TERMS)), torch.zeros(worlds), {}
     rows = []
     for step in range(1, env.T):
-        _, _, done, info = env.step(zeros, auto_reset=False)
+        obs, _, done, info = env.step(zeros if act is None else act(obs), auto_reset=False)
         on = ~ended  # (B,) the worlds whose episode this step belongs to
         s, demo = env.read(), env.task.contact_valid[env.t.clamp(max=env.T - 1)]  # (B, 2, N, K) each
         row = {"step": float(step), **{k: info[k][on].mean().item() for k in TERMS}}
@@ -126,14 +135,11 @@ def _world0_gap(env, model: mujoco.MjModel, data: mujoco.MjData, slots: list, de
     return gap_mm(model, data, slots, demo)
 
 
-@stage_main("terms", "reward terms of the kinematic replay under a method's training conditions")
-def main(cfg: DictConfig) -> Path:
-    cfg.env.actions.mode = "kinematic"  # PD targets = the replayed retargeted joints (hybrid: 0 = mid-range fingers)
-    cfg.sim.backend = "cpu"  # a few worlds; C MuJoCo also measures the gaps
-    store = Store(cfg)
-    r = replay_terms(store)
+def summary(r: Replay, what: str) -> None:
+    """Print every tenth step, the means, why episodes ended and each curriculum gate against `what` did."""
     rows = r.rows
     every = max(1, len(rows) // 10)
+    print(f"== {what}")
     print("  ".join(f"{c:>12}" for c in COLUMNS))
     for row in rows[::every] + rows[-1:]:
         print("  ".join(f"{row[c]:12.4f}" for c in COLUMNS))
@@ -147,14 +153,43 @@ def main(cfg: DictConfig) -> Path:
         gates.append(("length", r.length.mean().item(), c.episode_steps - c.length_slack))
         for k, got, need in gates:
             verdict = "passes" if got >= need else f"stays under it ({need / max(got, 1e-12):.1f}x short)"
-            what = "mean episode length" if k == "length" else "weighted mean a step"
-            print(f"gate {k}: {what} {got:.4f} against the threshold {need}: the replay {verdict}")
-    out = Path(cfg.paths.outputs) / "terms" / f"{cfg.hand.name}-{cfg.clip.name}-{cfg.method.name}{cfg.run.tag}.csv"
-    with atomic_file(out, newline="") as f:
+            unit = "mean episode length" if k == "length" else "weighted mean a step"
+            print(f"gate {k}: {unit} {got:.4f} against the threshold {need}: {what} {verdict}")
+
+
+def write_rows(path: Path, rows: list[dict[str, float]]) -> Path:
+    with atomic_file(path, newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
         w.writerows(rows)
-    return out
+    return path
+
+
+@stage_main("terms", "reward terms of the kinematic replay (or a policy) under a method's training conditions")
+def main(cfg: DictConfig) -> Path:
+    out = Path(cfg.paths.outputs) / "terms"
+    if not cfg.eval.target:
+        cfg.env.actions.mode = "kinematic"  # PD targets = the replayed retargeted joints (hybrid: 0 = mid-range)
+        cfg.sim.backend = "cpu"  # a few worlds; C MuJoCo also measures the gaps
+        r = replay_terms(Store(cfg))
+        summary(r, "the replay")
+        return write_rows(out / f"{cfg.hand.name}-{cfg.clip.name}-{cfg.method.name}{cfg.run.tag}.csv", r.rows)
+    run_cfg, run_dir, checkpoint = resolve_target(cfg)  # a trained run: its own method, actions and rewards
+    if checkpoint is None:
+        raise StageError(f"eval.target={cfg.eval.target}: {run_cfg.method.name} does not learn; drop eval.target")
+    run_cfg.sim.backend, run_cfg.device = "cpu", "cpu"
+    store = Store(run_cfg)
+    policy = load_ppo(checkpoint, run_cfg, WORLDS, torch.device("cpu"))[0]
+    stem = f"{run_cfg.hand.name}-{run_cfg.clip.name}-{run_cfg.method.name}-seed{run_cfg.seed}{run_cfg.run.tag}"
+    for mode, act in (
+        ("mean", lambda o: policy.act(o, deterministic=True)[0]),
+        ("sampled", lambda o: policy.act(o)[0]),
+    ):
+        torch.manual_seed(int(run_cfg.seed))  # the sampled actions repeat from run to run
+        r = replay_terms(store, act=act)
+        summary(r, f"{checkpoint.name}'s {mode} actions")
+        path = write_rows(out / f"{stem}-{checkpoint.stem}-{mode}.csv", r.rows)
+    return path
 
 
 if __name__ == "__main__":
