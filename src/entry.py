@@ -205,7 +205,12 @@ STAGES: dict[str, StageHelp] = {
     ),
     "terms": StageHelp(
         "src.eval.terms",
-        (_HAND, _CLIP, ("method", "whose training conditions, reward weights and gates the replay meets")),
+        (
+            _HAND,
+            _CLIP,
+            ("method", "whose training conditions, reward weights and gates the replay meets"),
+            ("eval.target", "a trained run (or checkpoint): its policy's mean and sampled actions instead"),
+        ),
         "python -m src.eval.terms method=ours clip=lidbox-0-300",
     ),
     "heatmap": StageHelp(

@@ -6,9 +6,12 @@ import csv
 from pathlib import Path
 
 import pytest
-from conftest import last_line, run_module
+import torch
+from conftest import last_line, run_in_process, run_module
+from omegaconf import OmegaConf
 
-from src.eval.terms import COLUMNS
+from src.app.store import Store
+from src.eval.terms import COLUMNS, replay_terms
 
 
 def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_outputs):
@@ -47,19 +50,41 @@ def test_a_trained_policy_gets_its_terms_for_its_mean_and_its_sampled_actions(st
     r = run_module("src.rl.train", *args)
     assert r.returncode == 0, r.stderr[-3000:]
     run = Path(last_line(r.stdout))
-    r = run_module("src.eval.terms", f"eval.target={run}", f"paths.outputs={stage_outputs}")
+    r = run_module("src.eval.terms", str(run), f"paths.outputs={stage_outputs}")
     assert r.returncode == 0, r.stderr[-3000:]
-    out = Path(last_line(r.stdout))
-    assert out.name == "allegro-lidbox-0-100-ours-seed0-terms-best-sampled.csv"
+    stem = stage_outputs / "terms" / "smoke-allegro-lidbox-0-100-ours-seed0-terms-best"
+    lines = r.stdout.strip().splitlines()
+    assert lines[-2:] == [f"{stem}-mean.csv", f"{stem}-sampled.csv"]
     runs = {}
     for mode in ("mean", "sampled"):
         assert f"== best.pt's {mode} actions" in r.stdout
-        with (out.parent / f"allegro-lidbox-0-100-ours-seed0-terms-best-{mode}.csv").open() as f:
-            runs[mode] = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        runs[mode] = read_rows(Path(f"{stem}-{mode}.csv"))
         assert [row["step"] for row in runs[mode]] == list(range(1, 100))  # early reset off: the whole clip
         assert all(0.0 <= row["bc"] <= 1.0 and 0.0 <= row["contact"] <= 1.0 for row in runs[mode])
     gates = [ln for ln in r.stdout.splitlines() if ln.startswith("gate ")]
     assert len(gates) == 10 and all("best.pt's" in ln for ln in gates)  # 5 gates for each of the two
-    # the policy's own hybrid actions, not the replay's targets; noise (std 1 after 3 epochs) moves them
-    assert max(row["bc"] for row in runs["mean"]) < 0.99
     assert any(abs(a["bc"] - b["bc"]) > 1e-3 for a, b in zip(runs["mean"], runs["sampled"], strict=True))
+    # the checkpoint's own actions: neither the replay's targets nor zero (mid-range) hybrid actions
+    cfg = OmegaConf.load(run / "config.yaml")
+    cfg.sim.backend, cfg.device = "cpu", "cpu"
+    zeros = replay_terms(Store(cfg), act=lambda obs: torch.zeros(obs.shape[0], 44)).rows
+    assert max(row["bc"] for row in runs["mean"]) < 0.99
+    assert any(abs(a["bc"] - z["bc"]) > 1e-3 for a, z in zip(runs["mean"], zeros, strict=True))
+    sampled = Path(f"{stem}-sampled.csv").read_text()
+    again = run_module("src.eval.terms", f"eval.target={run}", f"paths.outputs={stage_outputs}")
+    assert again.returncode == 0 and Path(f"{stem}-sampled.csv").read_text() == sampled  # seeded
+
+
+@pytest.mark.slow
+def test_a_target_that_does_not_learn_is_refused_with_the_replay_command(stage_outputs):
+    args = ("rl=smoke", "method=kinematic", f"paths.outputs={stage_outputs}", "eval.episodes=1", "run.tag=-terms")
+    r = run_module("src.rl.train", *args)
+    assert r.returncode == 0, r.stderr[-3000:]
+    r = run_in_process("src.eval.terms", last_line(r.stdout), f"paths.outputs={stage_outputs}")
+    assert r.returncode == 2 and "kinematic does not learn" in r.stderr
+    assert "its replay: python -m src.eval.terms hand=allegro clip=lidbox-0-100 method=kinematic" in r.stderr
+
+
+def read_rows(path: Path) -> list[dict[str, float]]:
+    with path.open() as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]

@@ -12,15 +12,20 @@ The last lines compare the weighted means with the curriculum's decay thresholds
 stays under is one the policy must learn to pass. The last line printed is the CSV of the steps, in
 `<paths.outputs>/terms/`.
 
-`eval.target=<run dir or checkpoint>` measures a trained policy instead, under the same first-epoch conditions
-and with its run's own method, actions and rewards: once with the mean of its actions and once with actions
-sampled as in training (seeded by the run's seed), a CSV for each.
+`eval.target=<run dir or checkpoint>` (`eval.checkpoint`: best or last) measures a trained policy instead, on
+C MuJoCo whatever it trained on, under the same first-epoch conditions and with its run's own config (hand,
+clip, method, actions, rewards; the command's `eval.*` and `paths.outputs` only): once with the mean of its
+actions and once with actions sampled as in training (seeded by the run's seed). The columns named for the
+replay (`slots_replay`, `gap_mm`) then read the policy's links. It writes a CSV for each, named after the
+run (`<rl>-<hand>-<clip>-<method>-seed<s><tag><variant>-<checkpoint>-{mean,sampled}.csv`), and prints the
+mean's path, then the sampled's as the last line.
 """
 
 from __future__ import annotations
 
 import csv
 import dataclasses
+import logging
 from collections.abc import Callable
 from pathlib import Path
 
@@ -40,6 +45,7 @@ from src.eval.evaluate import resolve_target
 from src.rl.curriculum import VirtualControllerCurriculum, make_curriculum
 from src.rl.env import REWARD_TERMS as TERMS
 
+log = logging.getLogger("terms")
 WORLDS = 4
 Policy = Callable[[torch.Tensor], torch.Tensor]  # observations (B, O) -> actions (B, A)
 COLUMNS = ("step", *TERMS, "slots_demo", "slots_replay", "slots_both", "gap_mm", "err_pos", "running_task")
@@ -165,7 +171,9 @@ def write_rows(path: Path, rows: list[dict[str, float]]) -> Path:
     return path
 
 
-@stage_main("terms", "reward terms of the kinematic replay (or a policy) under a method's training conditions")
+@stage_main(
+    "terms", "reward terms of the kinematic replay (or a policy) under a method's training conditions", "eval.target"
+)
 def main(cfg: DictConfig) -> Path:
     out = Path(cfg.paths.outputs) / "terms"
     if not cfg.eval.target:
@@ -176,20 +184,36 @@ def main(cfg: DictConfig) -> Path:
         return write_rows(out / f"{cfg.hand.name}-{cfg.clip.name}-{cfg.method.name}{cfg.run.tag}.csv", r.rows)
     run_cfg, run_dir, checkpoint = resolve_target(cfg)  # a trained run: its own method, actions and rewards
     if checkpoint is None:
-        raise StageError(f"eval.target={cfg.eval.target}: {run_cfg.method.name} does not learn; drop eval.target")
+        h, c, m = run_cfg.hand.name, run_cfg.clip.name, run_cfg.method.name
+        hint = f"python -m src.eval.terms hand={h} clip={c} method={m}"
+        raise StageError(
+            f"eval.target={cfg.eval.target}: {m} does not learn, so there is no policy; its replay: {hint}"
+        )
+    if run_cfg.sim.backend != "cpu":
+        log.info("%s trained on %s: measured here on C MuJoCo", run_dir, run_cfg.sim.backend)
     run_cfg.sim.backend, run_cfg.device = "cpu", "cpu"
-    store = Store(run_cfg)
-    policy = load_ppo(checkpoint, run_cfg, WORLDS, torch.device("cpu"))[0]
-    stem = f"{run_cfg.hand.name}-{run_cfg.clip.name}-{run_cfg.method.name}-seed{run_cfg.seed}{run_cfg.run.tag}"
-    for mode, act in (
-        ("mean", lambda o: policy.act(o, deterministic=True)[0]),
-        ("sampled", lambda o: policy.act(o)[0]),
-    ):
+    ppo, state = load_ppo(checkpoint, run_cfg, WORLDS, torch.device("cpu"))
+
+    def policy(deterministic: bool) -> Policy:
+        def act(obs: torch.Tensor) -> torch.Tensor:
+            if obs.shape[1] != state["obs_dim"]:
+                raise StageError(
+                    f"{checkpoint}: trained on {state['obs_dim']} observations, this scene gives {obs.shape[1]}"
+                )
+            return ppo.act(obs, deterministic=deterministic)[0]
+
+        return act
+
+    r = run_cfg
+    stem = f"{r.rl.name}-{r.hand.name}-{r.clip.name}-{r.method.name}-seed{r.seed}{r.run.tag}{r.run.variant}"
+    store, paths = Store(run_cfg), []
+    for mode in ("mean", "sampled"):
         torch.manual_seed(int(run_cfg.seed))  # the sampled actions repeat from run to run
-        r = replay_terms(store, act=act)
-        summary(r, f"{checkpoint.name}'s {mode} actions")
-        path = write_rows(out / f"{stem}-{checkpoint.stem}-{mode}.csv", r.rows)
-    return path
+        steps = replay_terms(store, act=policy(deterministic=mode == "mean"))
+        summary(steps, f"{checkpoint.name}'s {mode} actions")
+        paths.append(write_rows(out / f"{stem}-{checkpoint.stem}-{mode}.csv", steps.rows))
+    print(paths[0], flush=True)  # the mean's; the sampled actions' is the last line
+    return paths[1]
 
 
 if __name__ == "__main__":
