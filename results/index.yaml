@@ -638,8 +638,9 @@ tables:
       absolute in the hybrid action space, so a zero action is mid-range), in the runs whose gate passed as in
       those whose gate did not: BC does not separate them, contact does (0.013-0.037 a step unweighted at epoch
       1000 in the short clip's seeds 0 and 2, never above 0.0017-0.0031 in seed 1 and the long clip's run).
-      Noise is not what keeps BC low: `python -m src.eval.terms eval.target=<run dir>` (C MuJoCo, 4 worlds, the
-      first epoch's kp 80; from the runs' checkpoints, which `results/` does not keep) gives the short clip's
+      Noise is not what keeps BC low: `python -m src.eval.terms <run dir>` (on C MuJoCo, the policies having
+      trained on MuJoCo Warp; 4 worlds, the first epoch's kp 80; from the runs' checkpoints, which `results/`
+      does not keep) gives the short clip's
       best checkpoints BC 0.13-0.14 for the mean of their actions in seeds 0 and 2, 0.11 in seed 1. The two that
       learned grasp the box their own way, away from the retargeted joints: 2.3 and 4.4 of the demonstration's
       contact slots shared a step (the replay 1.2), a median link-to-box gap of 34 and 11 mm over those slots
