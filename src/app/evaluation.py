@@ -101,6 +101,15 @@ def load_policy(checkpoint: Path, cfg: DictConfig, num_envs: int, device: torch.
     return (lambda obs: ppo.act(obs, deterministic=True)[0]), state
 
 
+def check_fits(checkpoint: Path, state: dict, env: BimanualEnv) -> None:
+    """A checkpoint's policy (its saved `state`) fits `env`: the same observation and action sizes."""
+    if state["obs_dim"] != env.obs_dim or state["act_dim"] != env.act_dim:
+        raise StageError(
+            f"{checkpoint}: trained with obs {state['obs_dim']} / actions {state['act_dim']}, "
+            f"this environment has {env.obs_dim} / {env.act_dim}"
+        )
+
+
 def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None, env: BimanualEnv | None = None) -> Path:
     """Roll out `eval.episodes` episodes, score them, write the eval artifact; return its path. `env`: an
     environment of that many worlds to reuse (training's evaluation environment), else one is built."""
@@ -115,11 +124,7 @@ def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None, env: Bima
     policy, state = None, {}
     if checkpoint is not None:
         policy, state = load_policy(checkpoint, cfg, episodes, env.device)
-        if state["obs_dim"] != env.obs_dim or state["act_dim"] != env.act_dim:
-            raise StageError(
-                f"{checkpoint}: trained with obs {state['obs_dim']} / actions {state['act_dim']}, "
-                f"this environment has {env.obs_dim} / {env.act_dim}"
-            )
+        check_fits(checkpoint, state, env)
     what = f"evaluate {checkpoint.name if checkpoint else 'replay'} ({episodes} episodes)"
     achieved, alive = rollout(env, policy, Progress(what, env.T - 1, unit="frame"))
     s = score(achieved, alive, env.task.obj, env.task.part_points, ev.tau_max, ev.thresholds)

@@ -35,7 +35,7 @@ import torch
 from omegaconf import DictConfig
 
 from src.app.env import make_env
-from src.app.evaluation import load_ppo
+from src.app.evaluation import check_fits, load_ppo
 from src.app.store import Store
 from src.app.training import apply_curriculum
 from src.artifacts import atomic_file
@@ -44,6 +44,7 @@ from src.errors import StageError
 from src.eval.evaluate import resolve_target
 from src.rl.curriculum import VirtualControllerCurriculum, make_curriculum
 from src.rl.env import REWARD_TERMS as TERMS
+from src.rl.env import BimanualEnv
 
 log = logging.getLogger("terms")
 WORLDS = 4
@@ -92,14 +93,19 @@ class Replay:
 
 
 @torch.no_grad()
-def replay_terms(store: Store, worlds: int = WORLDS, act: Policy | None = None) -> Replay:
+def replay_terms(
+    store: Store, worlds: int = WORLDS, act: Policy | None = None, fits: Callable[[BimanualEnv], None] | None = None
+) -> Replay:
     """One episode per world under the conditions of training's first epoch, early reset off: the replay of
-    the retargeted joints (`act` None: zero actions in the kinematic action mode) or a policy's actions."""
+    the retargeted joints (`act` None: zero actions in the kinematic action mode) or a policy's actions
+    (`fits`: checks the environment suits the policy, e.g. `check_fits`)."""
     if store.settings("sim").backend != "cpu" or (act is None and store.settings("env").actions.mode != "kinematic"):
         raise ValueError("replay_terms needs sim.backend=cpu, and env.actions.mode=kinematic for the replay")
     env = make_env(store, worlds, "cpu")
     if env.layout.contacts is None:
         raise StageError(f"clip {store.cfg.clip.name}: the scene has no object, so there are no contacts to measure")
+    if fits is not None:
+        fits(env)
     curriculum = make_curriculum(store.settings("method").curriculum, store.settings("rl").max_epochs, env.T - 1)
     apply_curriculum(curriculum, env, 0, torch.Generator().manual_seed(int(store.cfg.seed)))  # training's epoch 0
     env.set_conditions(dataclasses.replace(env.conditions, early_reset=False))
@@ -195,21 +201,14 @@ def main(cfg: DictConfig) -> Path:
     ppo, state = load_ppo(checkpoint, run_cfg, WORLDS, torch.device("cpu"))
 
     def policy(deterministic: bool) -> Policy:
-        def act(obs: torch.Tensor) -> torch.Tensor:
-            if obs.shape[1] != state["obs_dim"]:
-                raise StageError(
-                    f"{checkpoint}: trained on {state['obs_dim']} observations, this scene gives {obs.shape[1]}"
-                )
-            return ppo.act(obs, deterministic=deterministic)[0]
-
-        return act
+        return lambda obs: ppo.act(obs, deterministic=deterministic)[0]
 
     r = run_cfg
     stem = f"{r.rl.name}-{r.hand.name}-{r.clip.name}-{r.method.name}-seed{r.seed}{r.run.tag}{r.run.variant}"
     store, paths = Store(run_cfg), []
     for mode in ("mean", "sampled"):
         torch.manual_seed(int(run_cfg.seed))  # the sampled actions repeat from run to run
-        steps = replay_terms(store, act=policy(deterministic=mode == "mean"))
+        steps = replay_terms(store, act=policy(mode == "mean"), fits=lambda env: check_fits(checkpoint, state, env))
         summary(steps, f"{checkpoint.name}'s {mode} actions")
         paths.append(write_rows(out / f"{stem}-{checkpoint.stem}-{mode}.csv", steps.rows))
     print(paths[0], flush=True)  # the mean's; the sampled actions' is the last line
