@@ -277,3 +277,20 @@ def test_conditions_are_one_object_that_evaluation_resets_without_touching_the_t
     assert env.conditions.limits == (0.1, 0.1, 1.0) and env.conditions.friction == 4.0
     assert (env.object_controller.gains.kp == gains(2).kp).all()
     assert env.backend.models[0].opt.gravity[2] == pytest.approx(-2.0)
+
+
+def test_rollout_without_auto_reset_keeps_the_last_frame(world):
+    from src.app.evaluation import rollout
+
+    env = make_env(world, B=2)
+    seen, last = [], []
+
+    def on_frame(t):
+        seen.append(t)
+        last.append(env.t.clone())
+
+    achieved, alive = rollout(env, None, on_frame=on_frame, auto_reset=False)
+    assert seen == list(range(T)) and (last[-1] == T - 1).all()  # still in the clip's last frame
+    again, alive_again = rollout(env, None)  # with the automatic reset the clip's end starts a new episode
+    assert (env.t == 0).all()
+    assert torch.equal(alive, alive_again) and torch.allclose(achieved, again)

@@ -43,10 +43,16 @@ def evaluation_mode(env: BimanualEnv) -> None:
 
 @torch.no_grad()
 def rollout(
-    env: BimanualEnv, policy: Callable[[torch.Tensor], torch.Tensor] | None, progress: Progress | None = None
+    env: BimanualEnv,
+    policy: Callable[[torch.Tensor], torch.Tensor] | None,
+    progress: Progress | None = None,
+    on_frame: Callable[[int], None] | None = None,
+    auto_reset: bool = True,
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """One episode per world. Returns achieved object states (E, T, 8) and the alive mask (E, T).
-    `progress` is told the frames stepped (the worlds step together)."""
+    `progress` is told the frames stepped (the worlds step together); `on_frame(t)` is called once frame t is
+    in the environment (t = 0 after the reset). Without `auto_reset` a failed world steps on instead of
+    starting over (its frames are masked as dead all the same), so the last frame is the episode's own."""
     evaluation_mode(env)
     E, T = env.num_envs, env.T
     env.reset(torch.ones(E, dtype=torch.bool, device=env.device))
@@ -55,13 +61,14 @@ def rollout(
     achieved[:, 0] = env.read().obj
     obs = env.observe()
     zeros = torch.zeros(E, env.act_dim, device=env.device)
-    if progress is not None:
-        progress.update(0)
-    for t in range(1, T):
-        action = policy(obs) if policy is not None else zeros
-        obs, _, _, info = env.step(action)
-        achieved[:, t] = info["obj"]
-        alive[:, t] = alive[:, t - 1] & ~info["failed"]
+    for t in range(T):
+        if t > 0:
+            action = policy(obs) if policy is not None else zeros
+            obs, _, _, info = env.step(action, auto_reset=auto_reset)
+            achieved[:, t] = info["obj"]
+            alive[:, t] = alive[:, t - 1] & ~info["failed"]
+        if on_frame is not None:
+            on_frame(t)
         if progress is not None:
             progress.update(t)
     return achieved, alive

@@ -38,7 +38,7 @@ from omegaconf import DictConfig  # noqa: E402
 
 from src import quat  # noqa: E402
 from src.app.env import make_env  # noqa: E402
-from src.app.evaluation import evaluation_mode, load_policy  # noqa: E402
+from src.app.evaluation import load_policy, rollout  # noqa: E402
 from src.app.store import Store  # noqa: E402
 from src.data.demo import HINGE_AXIS  # noqa: E402
 from src.data.demo import object_xml as demo_object_xml  # noqa: E402
@@ -107,14 +107,12 @@ def record_rollout(store: Store, checkpoint: Path | None) -> tuple[np.ndarray, n
     """One deterministic episode: qpos per frame (T, nq), demo object states (T, 8), object model path."""
     env = make_env(store, 1)
     policy = load_policy(checkpoint, store.cfg, 1, env.device)[0] if checkpoint is not None else None
-    evaluation_mode(env)
-    env.reset(torch.ones(1, dtype=torch.bool, device=env.device))
-    qpos = [env.backend.qpos[0].double().cpu().numpy().copy()]
-    obs = env.observe()
-    for _ in range(1, env.T):
-        action = policy(obs) if policy is not None else torch.zeros(1, env.act_dim, device=env.device)
-        obs, *_ = env.step(action, auto_reset=False)  # no automatic reset, so the last frame is kept
+    qpos: list[np.ndarray] = []
+
+    def record(_t: int) -> None:
         qpos.append(env.backend.qpos[0].double().cpu().numpy().copy())
+
+    rollout(env, policy, on_frame=record, auto_reset=False)  # the evaluation's episode, to its last frame
     demo = store.demo()  # the object model the environment was built with
     return np.stack(qpos), env.task.obj.cpu().numpy(), demo_object_xml(demo)
 
