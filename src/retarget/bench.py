@@ -194,7 +194,7 @@ def main(argv: list[str] | None = None) -> None:
             print(f"dex-retargeting 0.5.0 (per frame): {t_dex:.2f} s  ({per:.1f} ms/frame/hand)  {_fmt(dex_err)}")
             print(f"speed-up: {t_dex / t_ours:.1f}x")
     if opts.get("replay", "true").lower() != "false":
-        steps, backend = settings.replay.steps, settings.replay.backend or sim.backend
+        steps, backend = settings.replay.steps, settings.replay.backend_for(sim.backend)
         model, layout = compile_scene(hand, object_xml(demo), sim)
         q_kin = np.stack([ours_q[s] for s in SIDES], axis=1)
         R.replay(hand, model, layout, q_kin[:2], object_states(demo)[:2], steps, backend)  # warm-up (Warp compiles)

@@ -89,7 +89,7 @@ def build(
     q_kin = np.stack([kin[side].qpos for side in SIDES], axis=1)  # (T, 2, J)
     obj = object_states(demo)  # (T, 8)
     model, layout = compile_scene(hand, object_xml(demo), sim)
-    backend = s.replay.backend or sim.backend
+    backend = s.replay.backend_for(sim.backend)
     q_rep, t_rep = R.replay(hand, model, layout, q_kin, obj, s.replay.steps, backend)
     before = R.penetration(model, initial_qpos(model, layout, q_kin, obj))
     after_states = initial_qpos(model, layout, q_rep, obj)

@@ -48,6 +48,10 @@ class ReplaySettings:
     steps: int  # physics steps with the object pinned at each frame's state
     backend: str | None  # None: sim.backend
 
+    def backend_for(self, sim_backend: str) -> str:
+        """The replay's simulation backend: its own, or the scene's (`sim.backend`)."""
+        return self.backend or sim_backend
+
 
 @dataclass(frozen=True)
 class RetargetSettings:
