@@ -216,6 +216,21 @@ def test_epoch_budgets_name_the_cap_only_where_it_stopped_the_run():
     assert report_tables.budget_text({"method": {"learn": False}, "rl": {}}, 1, []) == "replay, no training"
 
 
+def test_a_cells_budgets_that_differ_only_in_sharing_read_as_one():
+    b = "1000 epochs x 4096 worlds x 16 steps"
+    assert report_tables.grouped_budgets({0: f"{b}, 4 sharing", 1: f"{b}, 3 sharing"}) == f"{b}, 3 or 4 sharing"
+    assert report_tables.grouped_budgets({0: f"{b}, alone", 2: f"{b}, 4 sharing"}) == f"{b}, alone or 4 sharing"
+    assert report_tables.grouped_budgets({0: f"{b}, alone", 1: f"{b}, alone"}) == f"{b}, alone"
+    # other budgets stay apart, by seed
+    stopped = "1000 epochs x 4096 worlds x 16 steps (stopped at epoch 651), alone"
+    apart = report_tables.grouped_budgets({0: f"{b}, 4 sharing", 1: stopped})
+    assert apart == f"{b}, 4 sharing (seed 0); {stopped} (seed 1)"
+    assert report_tables.grouped_budgets({0: "replay, no training"}) == "replay, no training"
+    # the headline joins a method's cells over clips the same way, merged texts included
+    assert report_tables.merged_budget([f"{b}, 3 or 4 sharing", f"{b}, alone"]) == f"{b}, alone or 3 or 4 sharing"
+    assert report_tables.merged_budget([f"{b}, 4 sharing", stopped]) is None
+
+
 def test_a_grid_links_its_heatmap_once_drawn_and_otherwise_says_how(tmp_path):
     res = fabricated(tmp_path)
     index = results_index.load(res / "index.yaml")

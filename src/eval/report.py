@@ -23,7 +23,7 @@ from src.artifacts import write_text_atomic
 from src.entry import stage_main
 from src.errors import StageError
 from src.eval import report_tables
-from src.eval.report_tables import Grid, short_card
+from src.eval.report_tables import Grid, merged_budget, short_card
 from src.eval.results_index import Folder, Index, Run, Table, load
 
 log = logging.getLogger("report")
@@ -229,10 +229,12 @@ def headline(index: Index, grids: dict[str, Grid]) -> str:
         cells = {r[2]: r for r in grid.rows if r[0] == m and r[1] == hand}
         if not cells:
             continue
-        first = next(iter(cells.values()))
         ns = "/".join(dict.fromkeys(cells[c][4] for c in clips if c in cells))
         scores = " | ".join(cells[c][3] if c in cells else "not run" for c in clips)
-        lines.append(f"| ADD-AUC, `{m}` | {scores} | {ns} | {first[7]} | {first[8]} |")
+        budgets = [cells[c][7] for c in clips if c in cells]
+        budget = merged_budget(budgets) or "; ".join(f"{cells[c][7]} ({c})" for c in clips if c in cells)
+        card_names = "/".join(dict.fromkeys(cells[c][8] for c in clips if c in cells))
+        lines.append(f"| ADD-AUC, `{m}` | {scores} | {ns} | {budget} | {card_names} |")
     kin = {r[2]: r[6] for r in grid.rows if r[1] == hand}
     floors = {c: "/".join(f"{x:.3f}" for x in sorted(v)) for c, v in grid.floors.items()}
     lines.append("| ADD-AUC, `kinematic` replay | " + " | ".join(kin.get(c, "-") for c in clips) + " | 1 | - | - |")

@@ -252,6 +252,32 @@ def grouped(by_seed: dict[int, str]) -> str:
     return "; ".join(f"{t} ({seed_list(s)})" for t, s in sorted(texts.items(), key=lambda kv: kv[1]))
 
 
+SHARING = re.compile(r"^(.*), (alone|(?:alone or )?\d+(?: or \d+)* sharing)$")
+
+
+def merged_budget(texts: list[str]) -> str | None:
+    """One budget text for runs whose budgets differ only in how many runs shared the card (the same
+    samples each): '1000 epochs x ... x 16 steps, 3 or 4 sharing', '..., alone or 4 sharing'; None when
+    they differ otherwise. Reads its own output too ('..., 3 or 4 sharing')."""
+    if len(set(texts)) == 1:
+        return texts[0]
+    found = [SHARING.match(t) for t in texts]
+    if not found or not all(found) or len({m.group(1) for m in found}) > 1:
+        return None
+    counts = sorted(
+        {1 if n == "alone" else int(n) for m in found for n in m.group(2).removesuffix(" sharing").split(" or ")}
+    )
+    shared = " or ".join(str(n) for n in counts if n > 1)
+    sharing = ["alone"] * (counts[0] == 1) + [f"{shared} sharing"] * bool(shared)
+    return f"{found[0].group(1)}, {' or '.join(sharing)}"
+
+
+def grouped_budgets(by_seed: dict[int, str]) -> str:
+    """{seed: budget_text} -> one text when the seeds' budgets differ only in sharing (`merged_budget`),
+    else as `grouped`."""
+    return merged_budget(list(by_seed.values())) or grouped(by_seed)
+
+
 def grid_grid(index: Index, table: Table) -> Grid:
     """The method x hand x clip cells of every run below the table's folders (kinematic as a column)."""
     recs = records(index, table.folders)
@@ -292,7 +318,7 @@ def grid_grid(index: Index, table: Table) -> Grid:
                 floor = "/".join(f"{x:.3f}" for x in sorted(floors)) or "-"
                 g.rows.append(
                     [m, h, c, f"{mean:.3f} +- {std:.3f}{mark}", str(n), floor, cell(kin[0] if kin else None)]
-                    + [grouped(budgets), grouped(cards)]
+                    + [grouped_budgets(budgets), grouped(cards)]
                 )
     if marked:
         g.notes.append("(a) counts a run's last checkpoint, where its folder kept no eval of the best one.")
