@@ -502,6 +502,24 @@ folders:
       last over three device calls with `ops/device/train.sh` (each call resuming from last.pt on the same warm
       machine); training loop 1427-1442 s per run, about 182 k samples/s on the card in all. The curriculum's
       counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800).
+  h100-2026-12-23-reference-3:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-23'
+    git: 9f9ebd2
+    recipe: reference
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=ours seed=1 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=task_aux seed=1 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=task_aux seed=1 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    budget: 'rl.max_epochs=1000 of 4096 worlds x 16 steps (65.5 M samples) per run, all finished'
+    sharing: 3
+    note: Kernels compiled beforehand on a CPU and loaded. The three runs shared the card from the first epoch to the
+      last over three device calls with `ops/device/train.sh` (each call resuming from last.pt on the same warm
+      machine); training loop 1109-1129 s per run, about 174 k samples/s on the card in all. The curriculum's
+      counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800).
   cpu-2026-12-22-reference-kinematic:
     card: CPU, 2 cores
     date: '2026-12-22'
@@ -594,22 +612,26 @@ tables:
       one budget for every run (1000 epochs of 4096 worlds x 16 steps, 65.5 M samples), and does `ours` beat the
       baselines most on the long clip?
     prose: >-
-      Allegro; every run trained 1000 epochs of 4096 worlds x 16 steps (65.5 M samples), four runs sharing an H100
-      (training loop 17-24 minutes a run, about 182-200 k samples/s on the card in all), with the curriculum's
-      counts scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800). A cell is the mean
-      over seeds of each run's best checkpoint (20 deterministic episodes); the short clip's `ours` has three
-      seeds so far, the other cells one. The `kinematic` column is the replay of the retargeted joints under
-      today's defaults, on a CPU. `ours` lifts the short clip's box in two seeds of three (0.777 and 0.742) and
-      stays at the floor in the third (0.350 for its best checkpoint, 0.397 for its last); no seed reaches 0.8.
-      What separates the seeds is when the contact gate opens (mean weighted contact reward of the last 30 reset
-      events >= 0.01): at epoch 427 in seed 0 and 504 in seed 2, after which the gains fell every 8 epochs to kp
-      0.6 and 2.0 by the hard stop; in seed 1 it rose from 0.0001 to 0.0087 by epoch 791 and had not passed when
-      the hard stop set the gains to 0 at epoch 800, so the box fell and the episodes ended by the early reset at
-      88 steps, as the baselines' do. When the gate opens is learned, not set by the scaled counts; the
-      reference's 5000 epochs leave 4000 before the hard stop where these leave 800. `task_aux` and `objdex` stay
-      at the floor on both clips and so does the long clip's `ours`, so `ours` does not beat `task_aux` there
-      (0.130 against 0.132); the run-by-run table says why.
-    folders: [h100-2026-12-22-reference, h100-2026-12-22-reference-2, cpu-2026-12-22-reference-kinematic]
+      Allegro; every run trained 1000 epochs of 4096 worlds x 16 steps (65.5 M samples), three or four runs
+      sharing an H100 (training loop 17-24 minutes a run, about 174-200 k samples/s on the card in all), with the
+      curriculum's counts scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800). A cell is
+      the mean over seeds of each run's best checkpoint (20 deterministic episodes); n says how many seeds a cell
+      has so far. The `kinematic` column is the replay of the retargeted joints under today's defaults, on a CPU.
+      `ours` lifts the short clip's box in two seeds of three (0.777 and 0.742) and stays at the floor in the
+      third (0.350 for its best checkpoint, 0.397 for its last); no seed reaches 0.8. What separates the seeds is
+      when the contact gate opens (mean weighted contact reward of the last 30 reset events >= 0.01): at epoch 427
+      in seed 0 and 504 in seed 2, after which the gains fell every 8 epochs to kp 0.6 and 2.0 by the hard stop;
+      in seed 1 it rose from 0.0001 to 0.0087 by epoch 791 and had not passed when the hard stop set the gains to
+      0 at epoch 800, so the box fell and the episodes ended by the early reset at 88 steps, as the baselines' do.
+      When the gate opens is learned, not set by the scaled counts; the reference's 5000 epochs leave 4000 before
+      the hard stop where these leave 800. On the long clip `ours` leaves the floor in one seed of two (seed 1:
+      0.293, the box following the demonstration for 146-149 of the clip's 299 steps; seed 0: 0.130), so its
+      mean, 0.211, is 0.075 above `task_aux`'s 0.136, short of the 0.1 the paper's ordering asks for; its contact
+      gate opened at epoch 311, but the length gate (the mean episode length of the last 30 reset events at least
+      297 steps) held most decays back, so kp was still 31 after 9 decays when the hard stop came. `task_aux` and
+      `objdex` stay at the floor on both clips; the run-by-run table says why.
+    folders: [h100-2026-12-22-reference, h100-2026-12-22-reference-2, h100-2026-12-23-reference-3,
+      cpu-2026-12-22-reference-kinematic]
 
   - id: reference
     title: The reference's recipe, run by run
@@ -626,11 +648,16 @@ tables:
       epoch 100 on (task reward 0.56-0.61 a step, under the 0.6 a step the early reset asks), with the box near
       where it starts (6-7 cm from the demonstration); the kinematic replay of the retargeted joints with no
       controller gets no further (its running task reward falls under 0.6 at about step 82 of the short clip;
-      `python -m src.eval.terms method=task_aux`, on a CPU). The long clip's `ours` held the box with the
+      `python -m src.eval.terms method=task_aux`, on a CPU); seed 1 of `task_aux` (three runs sharing the card)
+      ends the same way on both clips. The long clip's `ours` in seed 0 held the box with the
       controller at kp 80 for 800 epochs with no decay: its episodes reached the clip's end (298 of 299 steps) and
       its task reward rose from 0.64 to 0.80, but the contact gate never passed (0.0002-0.002 against 0.01, not
       rising); at epoch 800 the hard stop set the gains to 0, the box fell and the episodes ended early again (86
-      steps). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
+      steps). In seed 1 its contact gate passed at epoch 311 (0.010, then up to 0.027 by epoch 700), but with 3-7 %
+      of its episodes still ending early the mean episode length of the last 30 reset events sat at 285-296
+      steps, under the 297 the length gate asks, so only 9 decays came (kp 31 at the hard stop); after the hard
+      stop its episodes ended by the early reset at about 115 steps, the box following the demonstration for
+      146-149 steps in evaluation (0.293). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
       method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
       and 0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
       demonstration has in contact a step, and over those slots a replayed link is a median 15-16 mm from the box
@@ -666,6 +693,12 @@ tables:
         label: ours, short clip, seed 2
       - path: h100-2026-12-22-reference-2/objdex-allegro-lidbox-0-300-seed0
         label: objdex, long clip
+      - path: h100-2026-12-23-reference-3/task_aux-allegro-lidbox-0-100-seed1
+        label: task_aux, short clip, seed 1
+      - path: h100-2026-12-23-reference-3/ours-allegro-lidbox-0-300-seed1
+        label: ours, long clip, seed 1
+      - path: h100-2026-12-23-reference-3/task_aux-allegro-lidbox-0-300-seed1
+        label: task_aux, long clip, seed 1
 
   - id: time-to-solve
     title: Time to solve the short clip
