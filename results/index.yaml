@@ -660,18 +660,22 @@ tables:
       146-149 steps in evaluation (0.293). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
       method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
       and 0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
-      demonstration has in contact a step, and over those slots a replayed link is a median 15-16 mm from the box
-      (`gap_mm`). The trained policies' BC reward stays at 0.09-0.18 against the replay's 1.0 (finger targets are
+      demonstration has in contact a step, and over those slots a replayed link is a median 13-15 mm from the box
+      (`gap_mm`, the mean over the 4 worlds). The trained policies' BC reward stays at 0.09-0.18 against the replay's 1.0 (finger targets are
       absolute in the hybrid action space, so a zero action is mid-range), in the runs whose gate passed as in
       those whose gate did not: BC does not separate them, contact does (0.013-0.037 a step unweighted at epoch
-      1000 in the short clip's seeds 0 and 2, never above 0.0017-0.0031 in seed 1 and the long clip's run).
+      1000 in the short clip's seeds 0 and 2 and 0.025 in the long clip's seed 1; never above 0.0017-0.0031 in
+      the short clip's seed 1 and the long clip's seed 0).
       Noise is not what keeps BC low: `python -m src.eval.terms <run dir>` (on C MuJoCo, the policies having
       trained on MuJoCo Warp; 4 worlds, the first epoch's kp 80; from the runs' checkpoints, which `results/`
       does not keep) gives the short clip's
       best checkpoints BC 0.13-0.14 for the mean of their actions in seeds 0 and 2, 0.11 in seed 1. The two that
       learned grasp the box their own way, away from the retargeted joints: 2.3 and 4.4 of the demonstration's
       contact slots shared a step (the replay 1.2), a median link-to-box gap of 34 and 11 mm over those slots
-      (the replay 15 mm); seed 1's (its epoch-801 checkpoint, after 800 epochs under kp 80) shares 0.5 at 65 mm. Exploration is still
+      in the first world (the replay 15 mm there); seed 1's (its epoch-801 checkpoint, after 800 epochs under kp
+      80) shares 0.5 at 65 mm. The long clip's seed 1 (its best checkpoint, epoch 998) shares 1.3 slots a step
+      (the replay 1.3) at a median 54 mm over the 4 worlds (the replay 15 mm), weighted contact 0.026 a step: it
+      touches the box as often as the replay, elsewhere. Exploration is still
       broad at this budget: the action noise falls from std 1.0 to 0.59-0.80 in 1000 epochs (from the logged
       entropy), where the reference trains 5000.
     runs:

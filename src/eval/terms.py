@@ -2,15 +2,15 @@
 replay of the retargeted joints (PD targets = the replayed joints, `env.actions.mode=kinematic`, as the
 `kinematic` method) earns under the method's training conditions, on C MuJoCo.
 
-The virtual controller holds the curriculum's first gains (drawn per world as in training), the early reset
-is off so that every world plays the whole clip, and each step's terms are averaged over the worlds: task,
+The virtual controller holds the curriculum's first gains (drawn per world as in training), the early reset is
+off so that every world plays the whole clip, and each step's terms are averaged over the worlds: task,
 imitation, BC and contact as the training log writes them (unweighted); the (hand, part, link) contact slots
 that the demonstration, the replay and both have; `gap_mm`, the median distance between the replayed link and
-the object part over the demonstration's contact slots (first world, mj_geomDistance); the object's position
-error; and the running mean of the task reward that the early reset compares with `env.terminations.early_task`.
-The last lines compare the weighted means with the curriculum's decay thresholds: a gate the replay itself
-stays under is one the policy must learn to pass. The last line printed is the CSV of the steps, in
-`<paths.outputs>/terms/`.
+the object part over the demonstration's contact slots (mj_geomDistance; the mean over the worlds whose
+episode goes on); the object's position error; and the running mean of the task reward that the early reset
+compares with `env.terminations.early_task`. The last lines compare the weighted means with the curriculum's
+decay thresholds: a gate the replay itself stays under is one the policy must learn to pass. The last line
+printed is the CSV of the steps, in `<paths.outputs>/terms/`.
 
 `eval.target=<run dir or checkpoint>` (`eval.checkpoint`: best or last) measures a trained policy instead, on
 C MuJoCo whatever it trained on, under the same first-epoch conditions and with its run's own config (hand,
@@ -125,7 +125,7 @@ def replay_terms(
             slots_demo=demo[on].float().sum((1, 2, 3)).mean().item(),
             slots_replay=s.contact_valid[on].float().sum((1, 2, 3)).mean().item(),
             slots_both=(s.contact_valid & demo)[on].float().sum((1, 2, 3)).mean().item(),
-            gap_mm=_world0_gap(env, model, data, slots, demo[0].cpu().numpy()) if on[0] else float("nan"),
+            gap_mm=_gap(env, model, data, slots, demo.cpu().numpy(), on.nonzero().flatten().tolist()),
             err_pos=info["err_pos"][on].mean().item(),
             running_task=(env.ep_sums[:, 0] / env.steps.clamp(min=1))[on].mean().item(),
         )
@@ -141,10 +141,14 @@ def replay_terms(
     return Replay(rows, episode, length, ends, vc)
 
 
-def _world0_gap(env, model: mujoco.MjModel, data: mujoco.MjData, slots: list, demo: np.ndarray) -> float:
-    data.qpos[:] = env.backend.qpos[0].cpu().numpy()
-    mujoco.mj_forward(model, data)
-    return gap_mm(model, data, slots, demo)
+def _gap(env, model: mujoco.MjModel, data: mujoco.MjData, slots: list, demo: np.ndarray, worlds: list[int]) -> float:
+    """The mean over `worlds` of each one's `gap_mm` (demo (B, 2, N, K)); NaN where no world has a gap."""
+    gaps = []
+    for w in worlds:
+        data.qpos[:] = env.backend.qpos[w].cpu().numpy()
+        mujoco.mj_forward(model, data)
+        gaps.append(gap_mm(model, data, slots, demo[w]))
+    return float(np.nanmean(gaps)) if any(np.isfinite(gaps)) else float("nan")
 
 
 def summary(r: Replay, what: str) -> None:
