@@ -44,6 +44,35 @@ def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_output
     assert "mean episode length 99.0000" in gates["length"] and "passes" in gates["length"]
 
 
+def test_a_saved_curriculum_sets_the_replays_conditions(compose, stage_outputs):
+    """eval.terms_gains=checkpoint: the checkpoint's curriculum state (here, gains already at zero at epoch 900)
+    replaces training's first epoch: the controller no longer holds the box."""
+    over = ("method=ours", f"paths.outputs={stage_outputs}", "sim=cpu", "device=cpu", "env.actions.mode=kinematic")
+    store = Store(compose(*over))
+    first = replay_terms(store)
+    c = first.curriculum
+    assert c is not None and c.upper[0] == 80.0 and c.decays == 0  # conf/method/ours.yaml's kp_init
+    state = c.state_dict()
+    state.update(upper=[0.0, 0.0, state["upper"][2]], decays=30)
+    saved = replay_terms(store, saved={"curriculum": state, "iteration": 900})
+    assert saved.curriculum.upper == [0.0, 0.0, state["upper"][2]] and saved.curriculum.decays == 30
+    # alone, the replayed hands hold the box less closely to the demonstration than with the controller
+    err = [sum(row["err_pos"] for row in r.rows) / len(r.rows) for r in (first, saved)]
+    assert err[1] > 1.5 * err[0], err
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (("eval.terms_gains=latest",), "eval.terms_gains=latest: expected first or checkpoint"),
+        (("eval.terms_gains=checkpoint",), "eval.terms_gains=checkpoint needs a trained run"),
+    ],
+)
+def test_terms_gains_are_checked_by_name(args, message, stage_outputs):
+    r = run_in_process("src.eval.terms", *args, f"paths.outputs={stage_outputs}", "sim=cpu", "device=cpu")
+    assert r.returncode == 2 and message in r.stderr, r.stderr
+
+
 @pytest.mark.slow
 def test_a_trained_policy_gets_its_terms_for_its_mean_and_its_sampled_actions(stage_outputs):
     args = ("rl=smoke", "method=ours", f"paths.outputs={stage_outputs}", "eval.episodes=2", "run.tag=-terms")
@@ -73,6 +102,10 @@ def test_a_trained_policy_gets_its_terms_for_its_mean_and_its_sampled_actions(st
     sampled = Path(f"{stem}-sampled.csv").read_text()
     again = run_module("src.eval.terms", f"eval.target={run}", f"paths.outputs={stage_outputs}")
     assert again.returncode == 0 and Path(f"{stem}-sampled.csv").read_text() == sampled  # seeded
+    # under the conditions its checkpoint saved: its own CSVs, the epoch named
+    own = run_in_process("src.eval.terms", str(run), f"paths.outputs={stage_outputs}", "eval.terms_gains=checkpoint")
+    assert own.returncode == 0, own.stderr[-3000:]
+    assert last_line(own.stdout) == f"{stem}-saved-sampled.csv" and "(its saved curriculum)" in own.stderr
 
 
 @pytest.mark.slow

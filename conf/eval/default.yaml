@@ -14,6 +14,7 @@ grid: null               # heatmap: cells expected even if no run filled them ("
 solve_marks: [2, 4, 8]   # curves: minutes at which the time-to-solve table reads ADD-AUC
 solve_bar: 0.8           # curves: ADD-AUC counted as solved
 startup_s: 0.0           # curves: s added to every run's wall time (a one-off kernel build the runs shared)
+terms_gains: first       # terms: a policy's conditions: first (training's first epoch) | checkpoint (its saved curriculum)
 squeeze: [0.0, 0.02, 0.04, 0.08]   # squeeze probe: m each wrist is pushed toward the object (one world each)
 collect_to: null         # collect: the results folder runs are copied into (config, thinned log, eval summaries)
 log_rows: 500            # collect: at most this many rows of a training log are kept (evaluated rows always)

@@ -23,6 +23,7 @@ class EvalSettings:
     solve_marks: tuple[float, ...]  # minutes
     solve_bar: float
     startup_s: float
+    terms_gains: str  # first | checkpoint
     squeeze: tuple[float, ...]  # m
     collect_to: str | None
     log_rows: int

@@ -18,7 +18,9 @@ clip, method, actions, rewards; the command's `eval.*` and `paths.outputs` only)
 actions and once with actions sampled as in training (seeded by the run's seed). The columns named for the
 replay (`slots_replay`, `gap_mm`) then read the policy's links. It writes a CSV for each, named after the
 run (`<rl>-<hand>-<clip>-<method>-seed<s><tag><variant>-<checkpoint>-{mean,sampled}.csv`), and prints the
-mean's path, then the sampled's as the last line.
+mean's path, then the sampled's as the last line. `eval.terms_gains=checkpoint` measures it under the
+conditions its checkpoint trained under instead (the saved curriculum: its gains, or ManipTrans' schedule at its
+epoch; `-saved` in the CSV names).
 """
 
 from __future__ import annotations
@@ -94,11 +96,16 @@ class Replay:
 
 @torch.no_grad()
 def replay_terms(
-    store: Store, worlds: int = WORLDS, act: Policy | None = None, fits: Callable[[BimanualEnv], None] | None = None
+    store: Store,
+    worlds: int = WORLDS,
+    act: Policy | None = None,
+    fits: Callable[[BimanualEnv], None] | None = None,
+    saved: dict | None = None,
 ) -> Replay:
     """One episode per world under the conditions of training's first epoch, early reset off: the replay of
     the retargeted joints (`act` None: zero actions in the kinematic action mode) or a policy's actions
-    (`fits`: checks the environment suits the policy, e.g. `check_fits`)."""
+    (`fits`: checks the environment suits the policy, e.g. `check_fits`). `saved`: a checkpoint's state, whose
+    curriculum (and epoch) set the conditions instead of the first epoch's."""
     if store.settings("sim").backend != "cpu" or (act is None and store.settings("env").actions.mode != "kinematic"):
         raise ValueError("replay_terms needs sim.backend=cpu, and env.actions.mode=kinematic for the replay")
     env = make_env(store, worlds, "cpu")
@@ -107,7 +114,11 @@ def replay_terms(
     if fits is not None:
         fits(env)
     curriculum = make_curriculum(store.settings("method").curriculum, store.settings("rl").max_epochs, env.T - 1)
-    apply_curriculum(curriculum, env, 0, torch.Generator().manual_seed(int(store.cfg.seed)))  # training's epoch 0
+    epoch = 0  # training's first epoch, or the checkpoint's
+    if saved is not None and curriculum is not None:
+        curriculum.load_state_dict(saved["curriculum"])
+        epoch = int(saved["iteration"])
+    apply_curriculum(curriculum, env, epoch, torch.Generator().manual_seed(int(store.cfg.seed)))
     env.set_conditions(dataclasses.replace(env.conditions, early_reset=False))
     env.reset(torch.ones(worlds, dtype=torch.bool))
     zeros, obs = torch.zeros(worlds, env.act_dim), env.observe()
@@ -186,6 +197,10 @@ def write_rows(path: Path, rows: list[dict[str, float]]) -> Path:
 )
 def main(cfg: DictConfig) -> Path:
     out = Path(cfg.paths.outputs) / "terms"
+    if cfg.eval.terms_gains not in ("first", "checkpoint"):
+        raise StageError(f"eval.terms_gains={cfg.eval.terms_gains}: expected first or checkpoint")
+    if cfg.eval.terms_gains == "checkpoint" and not cfg.eval.target:
+        raise StageError("eval.terms_gains=checkpoint needs a trained run (eval.target or the positional argument)")
     if not cfg.eval.target:
         cfg.env.actions.mode = "kinematic"  # PD targets = the replayed retargeted joints (hybrid: 0 = mid-range)
         cfg.sim.backend = "cpu"  # a few worlds; C MuJoCo also measures the gaps
@@ -210,11 +225,16 @@ def main(cfg: DictConfig) -> Path:
     r = run_cfg
     stem = f"{r.rl.name}-{r.hand.name}-{r.clip.name}-{r.method.name}-seed{r.seed}{r.run.tag}{r.run.variant}"
     store, paths = Store(run_cfg), []
+    saved = state if cfg.eval.terms_gains == "checkpoint" else None
+    if saved is not None:
+        log.info("%s: the conditions of its epoch %d (its saved curriculum)", checkpoint, saved["iteration"])
     for mode in ("mean", "sampled"):
         torch.manual_seed(int(run_cfg.seed))  # the sampled actions repeat from run to run
-        steps = replay_terms(store, act=policy(mode == "mean"), fits=lambda env: check_fits(checkpoint, state, env))
+        fit = lambda env: check_fits(checkpoint, state, env)  # noqa: E731 (the env exists once built)
+        steps = replay_terms(store, act=policy(mode == "mean"), fits=fit, saved=saved)
         summary(steps, f"{checkpoint.name}'s {mode} actions")
-        paths.append(write_rows(out / f"{stem}-{checkpoint.stem}-{mode}.csv", steps.rows))
+        name = f"{stem}-{checkpoint.stem}{'-saved' if saved is not None else ''}-{mode}.csv"
+        paths.append(write_rows(out / name, steps.rows))
     print(paths[0], flush=True)  # the mean's; the sampled actions' is the last line
     return paths[1]
 
