@@ -210,6 +210,7 @@ STAGES: dict[str, StageHelp] = {
             _CLIP,
             ("method", "whose training conditions, reward weights and gates the replay meets"),
             ("eval.target", "a trained run (or checkpoint): its policy's mean and sampled actions instead"),
+            ("eval.terms_gains", "a policy's conditions: first (training's first epoch) or checkpoint (its own)"),
         ),
         "python -m src.eval.terms method=ours clip=lidbox-0-300",
     ),
