@@ -73,11 +73,13 @@ def bench_log(physics: float, env: float, worlds: int) -> str:
     )
 
 
-def write_run(run: Path, method: str, hand: str, clip: str, seed: int, auc: float, evals=(), floor=0.4) -> None:
+def write_run(
+    run: Path, method: str, hand: str, clip: str, seed: int, auc: float, evals=(), floor=0.4, num_envs=256
+) -> None:
     """A collected run: config, log.csv.gz with (minute, ADD-AUC) evaluations, best-eval.json."""
     run.mkdir(parents=True)
     cfg = {"method": {"name": method, "learn": method != "kinematic"}, "hand": {"name": hand}}
-    cfg |= {"clip": {"name": clip}, "seed": seed, "run": {"tag": ""}, "rl": {"max_minutes": 5.0, "num_envs": 256}}
+    cfg |= {"clip": {"name": clip}, "seed": seed, "run": {"tag": ""}, "rl": {"max_minutes": 5.0, "num_envs": num_envs}}
     OmegaConf.save(OmegaConf.create(cfg), run / "config.yaml")
     if method != "kinematic":
         buf = io.StringIO()
@@ -175,6 +177,21 @@ def test_report_tables_from_fabricated_results(tmp_path):
     assert again.read_text() == page  # deterministic
 
 
+def test_the_headline_joins_a_methods_budgets_and_cards_over_clips(tmp_path):
+    res = fabricated(tmp_path)
+    write_run(res / "grid" / "b1" / "ours-allegro-c-0-20-seed1", "ours", "allegro", "c-0-20", 1, 0.3, num_envs=512)
+    paths = {
+        "index": str(res / "index.yaml"),
+        "report": str(tmp_path / "r.md"),
+        "headline": str(tmp_path / "README.md"),
+    }
+    report.report(OmegaConf.create({"eval": paths | {"readmes": None, "headline_out": None}}))
+    row = next(ln for ln in (tmp_path / "README.md").read_text().splitlines() if ln.startswith("| ADD-AUC, `ours`"))
+    budgets = "c-0-10: 5 min x 256 worlds, alone; c-0-20: 5 min x 512 worlds, alone"
+    cards = "c-0-10: CPU, 2 cores (seed 0); H200 (seed 1); c-0-20: H200"
+    assert row == f"| ADD-AUC, `ours` | 0.650 +- 0.050 | 0.300 +- 0.000 | 2/1 | {budgets} | {cards} |"
+
+
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
@@ -229,6 +246,9 @@ def test_a_cells_budgets_that_differ_only_in_sharing_read_as_one():
     # the headline joins a method's cells over clips the same way, merged texts included
     assert report_tables.merged_budget([f"{b}, 3 or 4 sharing", f"{b}, alone"]) == f"{b}, alone or 3 or 4 sharing"
     assert report_tables.merged_budget([f"{b}, 4 sharing", stopped]) is None
+    # a wall-clock budget is not merged: there, sharing the card gives a run fewer samples
+    assert report_tables.merged_budget(["4.93 min x 4096 worlds, 6 sharing", "4.93 min x 4096 worlds, alone"]) is None
+    assert report_tables.merged_budget([f"{b} (4.1 min cap), 3 sharing", f"{b} (4.1 min cap), alone"]) is None
 
 
 def test_a_grid_links_its_heatmap_once_drawn_and_otherwise_says_how(tmp_path):

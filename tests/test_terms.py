@@ -55,10 +55,30 @@ def test_a_saved_curriculum_sets_the_replays_conditions(compose, stage_outputs):
     state = c.state_dict()
     state.update(upper=[0.0, 0.0, state["upper"][2]], decays=30)
     saved = replay_terms(store, saved={"curriculum": state, "iteration": 900})
-    assert saved.curriculum.upper == [0.0, 0.0, state["upper"][2]] and saved.curriculum.decays == 30
+    assert saved.curriculum.decays == 30
+    kp = first.conditions.gains.kp  # (worlds, 7) drawn per world and DoF in [0.8, 1] x 80
+    assert kp.min() >= 64.0 - 1e-4 and kp.max() <= 80.0 + 1e-4 and kp.std() > 0
+    assert saved.conditions.gains.kp.abs().max() == 0.0
     # alone, the replayed hands hold the box less closely to the demonstration than with the controller
     err = [sum(row["err_pos"] for row in r.rows) / len(r.rows) for r in (first, saved)]
     assert err[1] > 1.5 * err[0], err
+
+
+def test_a_saved_maniptrans_schedule_is_read_at_its_epoch(compose, stage_outputs):
+    over = (
+        "method=maniptrans",
+        f"paths.outputs={stage_outputs}",
+        "sim=cpu",
+        "device=cpu",
+        "env.actions.mode=kinematic",
+    )
+    store = Store(compose(*over))
+    first = replay_terms(store)
+    final = replay_terms(store, saved={"curriculum": {"last": {}}, "iteration": int(store.cfg.rl.max_epochs)})
+    # conf/method/maniptrans.yaml: gravity 0 -> 9.81 - 0.005, friction 4 -> 1, object limit 0.1 -> 0.03 m
+    assert first.conditions.gravity[2] == pytest.approx(0.0) and first.conditions.friction == pytest.approx(4.0)
+    assert final.conditions.gravity[2] == pytest.approx(-9.805) and final.conditions.friction == pytest.approx(1.0)
+    assert final.conditions.limits[1] == pytest.approx(0.03) and first.conditions.limits[1] == pytest.approx(0.1)
 
 
 @pytest.mark.parametrize(
@@ -116,6 +136,17 @@ def test_a_target_that_does_not_learn_is_refused_with_the_replay_command(stage_o
     r = run_in_process("src.eval.terms", last_line(r.stdout), f"paths.outputs={stage_outputs}")
     assert r.returncode == 2 and "kinematic does not learn" in r.stderr
     assert "its replay: python -m src.eval.terms hand=allegro clip=lidbox-0-100 method=kinematic" in r.stderr
+
+
+@pytest.mark.slow
+def test_checkpoint_conditions_are_refused_for_a_method_without_a_curriculum(stage_outputs):
+    args = ("rl=smoke", "method=task_aux", f"paths.outputs={stage_outputs}", "eval.episodes=1", "run.tag=-terms")
+    r = run_module("src.rl.train", *args)
+    assert r.returncode == 0, r.stderr[-3000:]
+    r = run_in_process(
+        "src.eval.terms", last_line(r.stdout), f"paths.outputs={stage_outputs}", "eval.terms_gains=checkpoint"
+    )
+    assert r.returncode == 2 and "eval.terms_gains=checkpoint: task_aux has no curriculum" in r.stderr, r.stderr
 
 
 def read_rows(path: Path) -> list[dict[str, float]]:

@@ -231,10 +231,11 @@ def headline(index: Index, grids: dict[str, Grid]) -> str:
             continue
         ns = "/".join(dict.fromkeys(cells[c][4] for c in clips if c in cells))
         scores = " | ".join(cells[c][3] if c in cells else "not run" for c in clips)
-        budgets = [cells[c][7] for c in clips if c in cells]
-        budget = merged_budget(budgets) or "; ".join(f"{cells[c][7]} ({c})" for c in clips if c in cells)
-        card_names = "/".join(dict.fromkeys(cells[c][8] for c in clips if c in cells))
-        lines.append(f"| ADD-AUC, `{m}` | {scores} | {ns} | {budget} | {card_names} |")
+        have = [c for c in clips if c in cells]
+        budget = merged_budget([cells[c][7] for c in have]) or "; ".join(f"{c}: {cells[c][7]}" for c in have)
+        cards = {cells[c][8] for c in have}
+        card = cards.pop() if len(cards) == 1 else "; ".join(f"{c}: {cells[c][8]}" for c in have)
+        lines.append(f"| ADD-AUC, `{m}` | {scores} | {ns} | {budget} | {card} |")
     kin = {r[2]: r[6] for r in grid.rows if r[1] == hand}
     floors = {c: "/".join(f"{x:.3f}" for x in sorted(v)) for c, v in grid.floors.items()}
     lines.append("| ADD-AUC, `kinematic` replay | " + " | ".join(kin.get(c, "-") for c in clips) + " | 1 | - | - |")

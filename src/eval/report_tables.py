@@ -253,17 +253,18 @@ def grouped(by_seed: dict[int, str]) -> str:
 
 
 SHARING = re.compile(r"^(.*), (alone|(?:alone or )?\d+(?: or \d+)* sharing)$")
+EPOCHS = re.compile(r"\d+ epochs x \d+ worlds x \d+ steps( \(stopped at epoch \d+[^)]*\))?")
 
 
 def merged_budget(texts: list[str]) -> str | None:
-    """One budget text for runs whose budgets differ only in how many runs shared the card (the same
-    samples each): '1000 epochs x ... x 16 steps, 3 or 4 sharing', '..., alone or 4 sharing'; None when
-    they differ otherwise. Reads its own output too ('..., 3 or 4 sharing')."""
+    """One budget text for runs of an epoch budget that differ only in how many runs shared the card (the
+    same samples each): '1000 epochs x ... x 16 steps, 3 or 4 sharing', '..., alone or 4 sharing'; None when
+    they differ otherwise or the budget is wall-clock time. Reads its own output too."""
     if len(set(texts)) == 1:
         return texts[0]
     found = [SHARING.match(t) for t in texts]
-    if not found or not all(found) or len({m.group(1) for m in found}) > 1:
-        return None
+    if not found or not all(found) or len({m.group(1) for m in found}) > 1 or not EPOCHS.fullmatch(found[0].group(1)):
+        return None  # a wall-clock budget (minutes, or a cap without a log) gives a sharing run fewer samples
     counts = sorted(
         {1 if n == "alone" else int(n) for m in found for n in m.group(2).removesuffix(" sharing").split(" or ")}
     )

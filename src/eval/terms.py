@@ -44,6 +44,7 @@ from src.artifacts import atomic_file
 from src.entry import stage_main
 from src.errors import StageError
 from src.eval.evaluate import resolve_target
+from src.rl.conditions import Conditions
 from src.rl.curriculum import VirtualControllerCurriculum, make_curriculum
 from src.rl.env import REWARD_TERMS as TERMS
 from src.rl.env import BimanualEnv
@@ -92,6 +93,7 @@ class Replay:
     length: torch.Tensor  # (B,) steps each world's episode lasted
     ends: dict[str, int]  # episodes that ended for each reason (the rest reached the clip's end)
     curriculum: VirtualControllerCurriculum | None
+    conditions: Conditions  # what the episodes ran under (gains, gravity, friction, limits; early reset off)
 
 
 @torch.no_grad()
@@ -149,7 +151,7 @@ def replay_terms(
         if ended.all():
             break
     vc = curriculum if isinstance(curriculum, VirtualControllerCurriculum) else None
-    return Replay(rows, episode, length, ends, vc)
+    return Replay(rows, episode, length, ends, vc, env.conditions)
 
 
 def _gap(env, model: mujoco.MjModel, data: mujoco.MjData, slots: list, demo: np.ndarray, worlds: list[int]) -> float:
@@ -213,6 +215,11 @@ def main(cfg: DictConfig) -> Path:
         hint = f"python -m src.eval.terms hand={h} clip={c} method={m}"
         raise StageError(
             f"eval.target={cfg.eval.target}: {m} does not learn, so there is no policy; its replay: {hint}"
+        )
+    if cfg.eval.terms_gains == "checkpoint" and run_cfg.method.curriculum.type == "none":
+        raise StageError(
+            f"eval.terms_gains=checkpoint: {run_cfg.method.name} has no curriculum, so its conditions are those of"
+            " every epoch; leave eval.terms_gains at first"
         )
     if run_cfg.sim.backend != "cpu":
         log.info("%s trained on %s: measured here on C MuJoCo", run_dir, run_cfg.sim.backend)
