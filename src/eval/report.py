@@ -209,6 +209,13 @@ def grid_readme(index: Index, table: Table, g: Grid, folder: str) -> str:
     return "\n".join([*lines, ""])
 
 
+def per_clip(texts: dict[str, str]) -> str:
+    """{clip: text} -> the text where the clips agree, else 'clip: text; ...'."""
+    if len(set(texts.values())) == 1:
+        return next(iter(texts.values()))
+    return "; ".join(f"{c}: {t}" for c, t in texts.items())
+
+
 def headline(index: Index, grids: dict[str, Grid]) -> str:
     """One table: throughput on the named card and ADD-AUC per method on each clip for the index's hand."""
     h = index.headline
@@ -231,10 +238,9 @@ def headline(index: Index, grids: dict[str, Grid]) -> str:
             continue
         ns = "/".join(dict.fromkeys(cells[c][4] for c in clips if c in cells))
         scores = " | ".join(cells[c][3] if c in cells else "not run" for c in clips)
-        have = [c for c in clips if c in cells]
-        budget = merged_budget([cells[c][7] for c in have]) or "; ".join(f"{c}: {cells[c][7]}" for c in have)
-        cards = {cells[c][8] for c in have}
-        card = cards.pop() if len(cards) == 1 else "; ".join(f"{c}: {cells[c][8]}" for c in have)
+        budgets, cards = ({c: cells[c][col] for c in clips if c in cells} for col in (7, 8))
+        budget = merged_budget(list(budgets.values())) or per_clip(budgets)
+        card = per_clip(cards)
         lines.append(f"| ADD-AUC, `{m}` | {scores} | {ns} | {budget} | {card} |")
     kin = {r[2]: r[6] for r in grid.rows if r[1] == hand}
     floors = {c: "/".join(f"{x:.3f}" for x in sorted(v)) for c, v in grid.floors.items()}

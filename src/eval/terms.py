@@ -235,10 +235,10 @@ def main(cfg: DictConfig) -> Path:
     saved = state if cfg.eval.terms_gains == "checkpoint" else None
     if saved is not None:
         log.info("%s: the conditions of its epoch %d (its saved curriculum)", checkpoint, saved["iteration"])
+    fits = lambda env: check_fits(checkpoint, state, env)  # noqa: E731 (the env exists once built)
     for mode in ("mean", "sampled"):
         torch.manual_seed(int(run_cfg.seed))  # the sampled actions repeat from run to run
-        fit = lambda env: check_fits(checkpoint, state, env)  # noqa: E731 (the env exists once built)
-        steps = replay_terms(store, act=policy(mode == "mean"), fits=fit, saved=saved)
+        steps = replay_terms(store, act=policy(mode == "mean"), fits=fits, saved=saved)
         summary(steps, f"{checkpoint.name}'s {mode} actions")
         name = f"{stem}-{checkpoint.stem}{'-saved' if saved is not None else ''}-{mode}.csv"
         paths.append(write_rows(out / name, steps.rows))
