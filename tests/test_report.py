@@ -281,3 +281,24 @@ def test_a_grid_over_batch_folders_leaves_their_own_readmes(tmp_path):
         assert "- command (at that git revision):" in readme and "Batches, one command each" not in readme
     assert not (res / "grid" / "README.md").exists()  # no grid lists that folder now
     assert "![ADD-AUC heatmap](../results/figures/cells/heatmap.png)" in (tmp_path / "r.md").read_text()
+
+
+def test_the_headline_names_which_rows_ran_which_recipe(tmp_path):
+    res = fabricated(tmp_path)
+    paths = {
+        "index": str(res / "index.yaml"),
+        "report": str(tmp_path / "r.md"),
+        "headline": str(tmp_path / "README.md"),
+    }
+    cfg = OmegaConf.create({"eval": paths | {"readmes": None, "headline_out": None}})
+
+    def recipe_line() -> str:
+        report.report(cfg)
+        return next(ln for ln in (tmp_path / "README.md").read_text().splitlines() if "recipe" in ln.lower())
+
+    assert recipe_line().startswith("Recipe `r1`, allegro;")
+    index = yaml.safe_load((res / "index.yaml").read_text())
+    index["recipes"]["old"] = "an older recipe"
+    index["folders"]["bench-a"]["recipe"] = "old"
+    (res / "index.yaml").write_text(yaml.safe_dump(index, sort_keys=False))
+    assert recipe_line().startswith("ADD-AUC rows: recipe `r1`; throughput: recipe `old`, allegro;")

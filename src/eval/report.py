@@ -216,6 +216,16 @@ def per_clip(texts: dict[str, str]) -> str:
     return "; ".join(f"{c}: {t}" for c, t in texts.items())
 
 
+def recipe_text(index: Index, grid_folders: set[str], bench_recipe: str) -> str:
+    """The headline's recipes: one for all its rows, or which rows ran which."""
+    grid = ", ".join(f"`{r}`" for r in sorted({index.folders[p].recipe for p in grid_folders}))
+    return (
+        f"Recipe {grid}"
+        if grid == f"`{bench_recipe}`"
+        else f"ADD-AUC rows: recipe {grid}; throughput: recipe `{bench_recipe}`"
+    )
+
+
 def headline(index: Index, grids: dict[str, Grid]) -> str:
     """One table: throughput on the named card and ADD-AUC per method on each clip for the index's hand."""
     h = index.headline
@@ -247,8 +257,7 @@ def headline(index: Index, grids: dict[str, Grid]) -> str:
     lines.append("| ADD-AUC, `kinematic` replay | " + " | ".join(kin.get(c, "-") for c in clips) + " | 1 | - | - |")
     lines.append("| floor: the object left where it starts | " + " | ".join(floors.get(c, "-") for c in clips))
     lines[-1] += " | - | - | - |"
-    recipes = sorted({index.folders[p].recipe for p in grid.folders | bench.folders})
-    lines += ["", f"Recipe {', '.join(f'`{r}`' for r in recipes)}, {hand}; the other hands, the budgets, the"]
+    lines += ["", f"{recipe_text(index, grid.folders, folder.recipe)}, {hand}; the other hands, the budgets, the"]
     lines[-1] += " questions and the commands: [docs/results.md](docs/results.md)."
     return "\n".join(lines)
 
