@@ -133,14 +133,17 @@ def fabricated(tmp_path: Path) -> Path:
     return res
 
 
+def fabricated_cfg(tmp_path: Path):
+    """The report's config over fabricated(tmp_path): its index, the page to r.md, the headline into README.md."""
+    paths = {"index": str(tmp_path / "results" / "index.yaml"), "report": str(tmp_path / "r.md")}
+    return OmegaConf.create(
+        {"eval": paths | {"headline": str(tmp_path / "README.md"), "readmes": None, "headline_out": None}}
+    )
+
+
 def test_report_tables_from_fabricated_results(tmp_path):
     res = fabricated(tmp_path)
-    paths = {
-        "index": str(res / "index.yaml"),
-        "report": str(tmp_path / "r.md"),
-        "headline": str(tmp_path / "README.md"),
-    }
-    cfg = OmegaConf.create({"eval": paths | {"readmes": None, "headline_out": None}})
+    cfg = fabricated_cfg(tmp_path)
     report.report(cfg)
     page = (tmp_path / "r.md").read_text()
     lines = page.splitlines()
@@ -180,12 +183,7 @@ def test_report_tables_from_fabricated_results(tmp_path):
 def test_the_headline_joins_a_methods_budgets_and_cards_over_clips(tmp_path):
     res = fabricated(tmp_path)
     write_run(res / "grid" / "b1" / "ours-allegro-c-0-20-seed1", "ours", "allegro", "c-0-20", 1, 0.3, num_envs=512)
-    paths = {
-        "index": str(res / "index.yaml"),
-        "report": str(tmp_path / "r.md"),
-        "headline": str(tmp_path / "README.md"),
-    }
-    report.report(OmegaConf.create({"eval": paths | {"readmes": None, "headline_out": None}}))
+    report.report(fabricated_cfg(tmp_path))
     row = next(ln for ln in (tmp_path / "README.md").read_text().splitlines() if ln.startswith("| ADD-AUC, `ours`"))
     budgets = "c-0-10: 5 min x 256 worlds, alone; c-0-20: 5 min x 512 worlds, alone"
     cards = "c-0-10: CPU, 2 cores (seed 0); H200 (seed 1); c-0-20: H200"
@@ -285,12 +283,7 @@ def test_a_grid_over_batch_folders_leaves_their_own_readmes(tmp_path):
 
 def test_the_headline_names_which_rows_ran_which_recipe(tmp_path):
     res = fabricated(tmp_path)
-    paths = {
-        "index": str(res / "index.yaml"),
-        "report": str(tmp_path / "r.md"),
-        "headline": str(tmp_path / "README.md"),
-    }
-    cfg = OmegaConf.create({"eval": paths | {"readmes": None, "headline_out": None}})
+    cfg = fabricated_cfg(tmp_path)
 
     def recipe_line() -> str:
         report.report(cfg)

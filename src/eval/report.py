@@ -218,12 +218,11 @@ def per_clip(texts: dict[str, str]) -> str:
 
 def recipe_text(index: Index, grid_folders: set[str], bench_recipe: str) -> str:
     """The headline's recipes: one for all its rows, or which rows ran which."""
-    grid = ", ".join(f"`{r}`" for r in sorted({index.folders[p].recipe for p in grid_folders}))
-    return (
-        f"Recipe {grid}"
-        if grid == f"`{bench_recipe}`"
-        else f"ADD-AUC rows: recipe {grid}; throughput: recipe `{bench_recipe}`"
-    )
+    recipes = sorted({index.folders[p].recipe for p in grid_folders})
+    grid = ", ".join(f"`{r}`" for r in recipes)
+    if recipes == [bench_recipe]:
+        return f"Recipe {grid}"
+    return f"ADD-AUC rows: recipe {grid}; throughput: recipe `{bench_recipe}`"
 
 
 def headline(index: Index, grids: dict[str, Grid]) -> str:
