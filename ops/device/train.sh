@@ -3,8 +3,9 @@
 # <overrides>: Hydra overrides for that run only, space-separated in one quoted spec, e.g.
 # "ours:lidbox-0-100:allegro:env.terminations.early_task=0.5"; the run gets a run.tag made from them
 # (here -early_task_0.5), so variants of one method run side by side; "ours:lidbox-0-100:allegro:seed=1" is
-# seed 1 of ours, untagged. `run.variant=` keeps these names: without it the overrides would also name the
-# directory (src/rundir.py), the budget and sim=warp included.
+# seed 1 of ours, untagged; so is "...:seed=1 rl.max_minutes=17" (that run's own cap, e.g. for one resumed
+# from an earlier call beside new ones). `run.variant=` keeps these names: without it the overrides would
+# also name the directory (src/rundir.py), the budget and sim=warp included.
 # Each run logs to its run directory; the CSV logs, one combined stdout log and eval summaries go to $OUT.
 set -uo pipefail
 cd "$(dirname "$0")/../.."

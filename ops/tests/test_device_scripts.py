@@ -30,6 +30,10 @@ def bash(call: str) -> str:
         ("env.terminations.early_task=0.5 rl.ppo.gamma=0.95", "-early_task_0.5_gamma_0.95"),
         ("seed=2", ""),  # a seed is no variant: its run directory is seed2 and the heatmap counts it as a seed
         ("seed=1 method.curriculum.hard_stop=0.5", "-hard_stop_0.5"),
+        # a run's own minutes cap is a budget, no variant: a resumed run keeps its directory
+        ("seed=2 rl.max_minutes=16", ""),
+        ("rl.max_minutes=16 rl.ppo.gamma=0.95", "-gamma_0.95"),
+        ("rl.max_minutes_x=1", "-max_minutes_x_1"),
     ],
 )
 def test_run_tag_names_variants_but_not_seeds(overrides, run_tag):
