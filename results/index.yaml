@@ -520,6 +520,29 @@ folders:
       last over three device calls with `ops/device/train.sh` (each call resuming from last.pt on the same warm
       machine); training loop 1109-1129 s per run, about 174 k samples/s on the card in all. The curriculum's
       counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800).
+  h200-2026-12-24-reference-4:
+    card: NVIDIA H200
+    date: '2026-12-24'
+    git: 3fb5a0d
+    recipe: reference
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=ours seed=2 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=task_aux seed=2 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=objdex seed=1 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=task_aux seed=2 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    budget: 'rl.max_epochs=1000 of 4096 worlds x 16 steps (65.5 M samples) per run, all finished'
+    sharing: 4
+    note: Kernels compiled beforehand on a CPU and loaded. Trained with `ops/device/train.sh` over several device
+      calls and sessions, each call stopped by `rl.max_minutes` and resumed from last.pt on a fresh machine (fresh
+      episodes, the same weights, optimiser and curriculum state). The long clip's two runs shared the card two at a
+      time for epochs 1-939 (four calls, 2026-12-23 and 24), then four at a time with the short clip's two, which
+      went on three at a time from epochs 609-613 on a second machine; training loop 819-854 s per run. The
+      curriculum's counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from
+      epoch 800).
   cpu-2026-12-22-reference-kinematic:
     card: CPU, 2 cores
     date: '2026-12-22'
@@ -613,7 +636,8 @@ tables:
       baselines most on the long clip?
     prose: >-
       Allegro; every run trained 1000 epochs of 4096 worlds x 16 steps (65.5 M samples), three or four runs
-      sharing an H100 (training loop 17-24 minutes a run, about 174-200 k samples/s on the card in all), with the
+      sharing an H100 (training loop 17-24 minutes a run, about 174-200 k samples/s on the card in all) or two to
+      four sharing an H200 (14 minutes a run), with the
       curriculum's counts scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800). A cell is
       the mean over seeds of each run's best checkpoint (20 deterministic episodes); n says how many seeds a cell
       has so far. The `kinematic` column is the replay of the retargeted joints under today's defaults, on a CPU.
@@ -624,14 +648,16 @@ tables:
       in seed 1 it rose from 0.0001 to 0.0087 by epoch 791 and had not passed when the hard stop set the gains to
       0 at epoch 800, so the box fell and the episodes ended by the early reset at 88 steps, as the baselines' do.
       When the gate opens is learned, not set by the scaled counts; the reference's 5000 epochs leave 4000 before
-      the hard stop where these leave 800. On the long clip `ours` leaves the floor in one seed of two (seed 1:
-      0.293, the box following the demonstration for 146-149 of the clip's 299 steps; seed 0: 0.130), so its
-      mean, 0.211, is 0.075 above `task_aux`'s 0.136, short of the 0.1 the paper's ordering asks for; its contact
-      gate opened at epoch 311, but the length gate (the mean episode length of the last 30 reset events at least
-      297 steps) held most decays back, so kp was still 31 after 9 decays when the hard stop came. `task_aux` and
-      `objdex` stay at the floor on both clips; the run-by-run table says why.
+      the hard stop where these leave 800. On the long clip `ours` leaves the floor in two seeds of three (seed 1:
+      0.293 and seed 2: 0.336, the box following the demonstration for 146-149 and 165 of the clip's 299 steps;
+      seed 0: 0.130), so its mean, 0.253, is 0.118 above `task_aux`'s 0.135, the 0.1 the paper's ordering asks
+      for; in both learning seeds the contact gate opened (epochs 311 and 455), but the length gate (the mean
+      episode length of the last 30 reset events at least 297 steps) held most decays back, so kp was still 31
+      and 42.5 after 9 and 6 decays when the hard stop came (seed 2 from epoch 601 to 799: a median 266 steps,
+      37 % of the episodes ending early under kp 42.5). `task_aux` and `objdex` stay at the floor on both clips;
+      the run-by-run table says why.
     folders: [h100-2026-12-22-reference, h100-2026-12-22-reference-2, h100-2026-12-23-reference-3,
-      cpu-2026-12-22-reference-kinematic]
+      h200-2026-12-24-reference-4, cpu-2026-12-22-reference-kinematic]
 
   - id: reference
     title: The reference's recipe, run by run
@@ -657,7 +683,10 @@ tables:
       of its episodes still ending early the mean episode length of the last 30 reset events sat at 285-296
       steps, under the 297 the length gate asks, so only 9 decays came (kp 31 at the hard stop); after the hard
       stop its episodes ended by the early reset at about 115 steps, the box following the demonstration for
-      146-149 steps in evaluation (0.293). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
+      146-149 steps in evaluation (0.293). Seed 2 (on an H200) went the same way: contact gate open at epoch
+      455, 6 decays by epoch 585 (kp 42.5), none after; at the hard stop every episode ended early, at 24 steps,
+      then at 127 by epoch 1000, and in evaluation the box followed the demonstration for 165 steps (0.336).
+      `task_aux` seed 2 and `objdex` seed 1 (H200) end by the early reset at 88-90 steps as the others do. The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
       method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
       and 0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
       demonstration has in contact a step, and over those slots a replayed link is a median 13-15 mm from the box
@@ -703,6 +732,14 @@ tables:
         label: ours, long clip, seed 1
       - path: h100-2026-12-23-reference-3/task_aux-allegro-lidbox-0-300-seed1
         label: task_aux, long clip, seed 1
+      - path: h200-2026-12-24-reference-4/ours-allegro-lidbox-0-300-seed2
+        label: ours, long clip, seed 2 (H200)
+      - path: h200-2026-12-24-reference-4/task_aux-allegro-lidbox-0-300-seed2
+        label: task_aux, long clip, seed 2 (H200)
+      - path: h200-2026-12-24-reference-4/objdex-allegro-lidbox-0-100-seed1
+        label: objdex, short clip, seed 1 (H200)
+      - path: h200-2026-12-24-reference-4/task_aux-allegro-lidbox-0-100-seed2
+        label: task_aux, short clip, seed 2 (H200)
 
   - id: time-to-solve
     title: Time to solve the short clip
