@@ -637,7 +637,7 @@ tables:
     prose: >-
       Allegro; every run trained 1000 epochs of 4096 worlds x 16 steps (65.5 M samples), three or four runs
       sharing an H100 (training loop 17-24 minutes a run, about 174-200 k samples/s on the card in all) or two to
-      four sharing an H200 (14 minutes a run), with the
+      four sharing an H200 (14 minutes a run, 158-195 k samples/s on the card in all), with the
       curriculum's counts scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800). A cell is
       the mean over seeds of each run's best checkpoint (20 deterministic episodes); n says how many seeds a cell
       has so far. The `kinematic` column is the replay of the retargeted joints under today's defaults, on a CPU.
