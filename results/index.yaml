@@ -666,7 +666,7 @@ tables:
       Do `ours`, `task_aux` and `objdex` as the reference release trains them (PD controller, gated curriculum,
       reference rewards, early reset and PPO) lift the box and follow the clip, at 1000 epochs of 4096 worlds?
     prose: >-
-      Allegro; the H100 runs are those of the seeds table above, each with its own row. The short clip's `ours`
+      Allegro; the H100 and H200 runs at 1000 epochs are those of the seeds table above, each with its own row. The short clip's `ours`
       of an earlier stop ran alone on an H200 and was stopped by the wall-clock cap at epoch 651 when the device
       time ran out, with kp at 4.65 after 27 decays: with the controller off its last policy scored 0.837;
       seed 0 run again at the full budget, through the hard stop at epoch 800, scores 0.777. `task_aux` and `objdex`
