@@ -37,10 +37,13 @@ def test_smoke_training_leaves_artifacts(outputs, method):
     assert evals and list((run / "eval").glob("*-eval.csv"))
     kept = summary.load(evals[0].with_suffix(".json"))  # the summary results folders keep
     assert kept["method"] == method and kept["episodes"] == 2 and 0.396 < kept["floor"] < 0.399  # lidbox-0-100
-    assert any(line.startswith("add_auc=") for line in r.stdout.splitlines())
+    scored = [line.split()[3:] for line in r.stdout.splitlines() if line.startswith("add_auc=")]
     if method == "kinematic":
+        assert scored == [["checkpoint=replay"]]
         assert not list(run.glob("*.pt"))
         return
+    best_epoch = torch.load(run / "best.pt", weights_only=False)["iteration"]
+    assert scored == [["checkpoint=best", f"epoch={best_epoch}"]]  # the line names what it scored
     assert (run / "best.pt").is_file() and (run / "last.pt").is_file() and (run / "policy.npz").is_file()
     with (run / "log.csv").open() as f:
         rows = list(csv.DictReader(f))

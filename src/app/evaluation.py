@@ -173,5 +173,6 @@ def evaluate_run(store: Store, run_dir: Path, checkpoint: Path | None, env: Bima
             w.writerow([i, f"{a:.6f}", n])
     art = artifacts.load(out, "eval")
     summary.write(run_dir / "eval" / f"{name}-eval.json", summary.summarise(art, name, meta["floor"]))
-    print(f"add_auc={mean:.4f} std={std:.4f} episodes={episodes}", flush=True)
+    scored = f"checkpoint={name} epoch={meta['iteration']}" if checkpoint is not None else "checkpoint=replay"
+    print(f"add_auc={mean:.4f} std={std:.4f} episodes={episodes} {scored}", flush=True)
     return out

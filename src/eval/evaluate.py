@@ -5,7 +5,8 @@ JSON summary that results folders keep (`src/eval/summary.py`, with the clip's f
 
 The run's own `config.yaml` decides the hand, clip and method; command-line overrides choose the
 evaluation settings (`eval.episodes=...`, `eval.checkpoint=last`). The last two lines printed are
-`add_auc=<mean> std=<std> episodes=<n>` and the artifact path.
+`add_auc=<mean> std=<std> episodes=<n> checkpoint=<name> epoch=<e>` (`checkpoint=replay` for the
+kinematic replay) and the artifact path.
 """
 
 from __future__ import annotations
