@@ -15,6 +15,8 @@ import functools
 import typing
 from typing import Any, TypeVar
 
+from omegaconf import OmegaConf
+
 T = TypeVar("T")
 
 
@@ -36,6 +38,12 @@ def _nested(annotation: Any) -> tuple[type | None, bool]:
     if len(classes) == 1 and dataclasses.is_dataclass(classes[0]) and type(None) in args:
         return classes[0], True
     return None, False
+
+
+def plain(node: Any) -> Any:
+    """A config node as plain containers, interpolations resolved (anything else, a YAML mapping read as
+    dicts and lists included, as it is)."""
+    return OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
 
 
 def _value(v: Any) -> Any:

@@ -6,7 +6,7 @@ against them."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import TypeVar
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -15,7 +15,7 @@ from src.data.settings import DataSettings
 from src.eval.settings import EvalSettings
 from src.retarget.settings import RetargetSettings
 from src.rl.settings import EnvSettings, MethodSettings, RLSettings
-from src.settings import SettingsError, typed
+from src.settings import SettingsError, plain, typed
 from src.sim.settings import BenchSettings, PrebuildSettings, SimSettings
 from src.sim.settings import check_keys as check_hand_keys
 
@@ -57,11 +57,6 @@ SECTIONS: dict[str, type] = {
 # the top level: the sections, the groups typed by their own code (a hand yaml by src.sim.handmodel, a clip
 # string by src.data.clips, the logger by src.rl.logger) and three values
 TOP_LEVEL = (*SECTIONS, "hand", "clip", "logger", "seed", "dry_run", "device")
-
-
-def plain(node: Any) -> Any:
-    """A config node as plain containers, interpolations resolved (anything else as it is)."""
-    return OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
 
 
 def section(cfg: DictConfig, key: str, cls: type[T] | None = None) -> T:

@@ -10,7 +10,7 @@ K collision links.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -20,6 +20,7 @@ import numpy as np
 
 from src.artifacts import SIDES
 from src.errors import StageError
+from src.settings import plain
 from src.sim.settings import GROUPS, check_keys
 
 REPO = Path(__file__).resolve().parents[2]
@@ -170,15 +171,6 @@ class HandModel:
 # ---------------------------------------------------------------------------------------------- config nodes
 
 
-def _plain(node: Any) -> Any:
-    """A hand config (a YAML mapping, or a config node that reads like one) as plain dicts and lists."""
-    if isinstance(node, Mapping):
-        return {k: _plain(v) for k, v in node.items()}
-    if isinstance(node, Sequence) and not isinstance(node, str):
-        return [_plain(v) for v in node]
-    return node
-
-
 def _need(cfg: Mapping, key: str, where: str) -> Any:
     if key not in cfg or cfg[key] is None:
         raise StageError(f"{where}: '{key}' is missing")
@@ -221,7 +213,7 @@ def _check_names(names: list[str], have: list[str], what: str, where: Path) -> N
 
 def load_side(hand_cfg: Mapping, side: str, root: Path = REPO) -> SideModel:
     """One side from its yaml node and its compiled MJCF (checked against each other)."""
-    hand_cfg = _plain(hand_cfg)
+    hand_cfg = plain(hand_cfg)
     where_cfg = f"conf/hand/{hand_cfg['name']}.yaml"
     s = _need(hand_cfg, side, where_cfg)
     path = resolve(_need(s, "mjcf", f"{where_cfg} {side}"), root)
@@ -284,7 +276,7 @@ def load_side(hand_cfg: Mapping, side: str, root: Path = REPO) -> SideModel:
 
 def load_hand(hand_cfg: Mapping, root: Path = REPO) -> HandModel:
     """The `HandModel` of a composed `cfg.hand` node (paths relative to `root`, the repository)."""
-    hand_cfg = _plain(hand_cfg)
+    hand_cfg = plain(hand_cfg)
     check_keys(hand_cfg)
     r = hand_cfg.get("retarget") or {}
     return HandModel(

@@ -14,9 +14,10 @@ from pathlib import Path
 import mujoco
 
 from src.errors import StageError
+from src.settings import plain
 from src.sim.assets import infer
 from src.sim.assets.urdf import CONVERTER_VERSION, BuildSettings, SideSpec, UrdfRobot, convert, parse_urdf
-from src.sim.handmodel import REPO, _plain, gains_of, mimic_of, resolve
+from src.sim.handmodel import REPO, gains_of, mimic_of, resolve
 
 log = logging.getLogger("hands")
 ENV_SRC = "DEXMACHINA_HANDS_SRC"
@@ -39,7 +40,7 @@ def urdf_path(hand_cfg: Mapping, side: str) -> Path:
 
 def side_spec(hand_cfg: Mapping, side: str) -> SideSpec:
     """What the URDF converter needs to know about one side."""
-    hand_cfg = _plain(hand_cfg)
+    hand_cfg = plain(hand_cfg)
     s = hand_cfg[side]
     return SideSpec(
         side=side,
@@ -57,7 +58,7 @@ def side_spec(hand_cfg: Mapping, side: str) -> SideSpec:
 
 def build_settings(hand_cfg: Mapping) -> BuildSettings:
     """The converter's defaults with the hand's `build:` overrides."""
-    overrides = dict(_plain(hand_cfg).get("build") or {})
+    overrides = dict(plain(hand_cfg).get("build") or {})
     known = set(BuildSettings.__dataclass_fields__)
     unknown = sorted(set(overrides) - known)
     if unknown:
@@ -116,7 +117,7 @@ Mimic joints are <equality> couplings; one position actuator per independent joi
 
 def build_side(hand_cfg: Mapping, side: str, out_root: Path = REPO) -> Path:
     """Convert one side and write its MJCF under `out_root` (the yaml's `mjcf` path); return the path."""
-    hand_cfg = _plain(hand_cfg)
+    hand_cfg = plain(hand_cfg)
     spec = side_spec(hand_cfg, side)
     settings = build_settings(hand_cfg)
     robot = load_robot(hand_cfg, side)
