@@ -2,7 +2,8 @@
 
 `RULES` pairs a key pattern with a kind of value. A pattern is dotted; a component may hold `*` (any key of
 a mapping, any item of a list) or be a glob such as `*_beta`. Keys that a config does not have are skipped,
-so a rule for one method's settings costs nothing for the others.
+so a rule for one method's settings costs nothing for the others. `choices` pairs a pattern the same way
+with the names an option may take (src.app.config.CHOICES: the names live with the stages that read them).
 """
 
 from __future__ import annotations
@@ -106,10 +107,18 @@ def matches(cfg: DictConfig, pattern: str) -> Iterator[tuple[str, Any]]:
     yield from walk(cfg, pattern.split("."), "")
 
 
-def check(cfg: DictConfig, rules: tuple[tuple[str, str], ...] = RULES) -> None:
-    """Raise `ConfigValueError` for the first value that breaks a rule."""
+def check(
+    cfg: DictConfig,
+    rules: tuple[tuple[str, str], ...] = RULES,
+    choices: tuple[tuple[str, tuple[str, ...]], ...] = (),
+) -> None:
+    """Raise `ConfigValueError` for the first value that breaks a rule or is none of its option's names."""
     for pattern, kind in rules:
         what, ok = KINDS[kind]
         for key, value in matches(cfg, pattern):
             if not ok(value):
                 raise ConfigValueError(f"{key}: expected {what}, got {value!r}")
+    for pattern, names in choices:
+        for key, value in matches(cfg, pattern):
+            if not isinstance(value, str) or value not in names:
+                raise ConfigValueError(f"{key}: expected one of {', '.join(names)}, got {value!r}")

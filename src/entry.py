@@ -30,7 +30,7 @@ from hydra.errors import ConfigCompositionException, MissingConfigException, Ove
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
-from src.app.config import LEGACY_METHOD_ENV_KEYS, validate
+from src.app.config import CHOICES, LEGACY_METHOD_ENV_KEYS, validate
 from src.artifacts import ArtifactError
 from src.config_checks import ConfigValueError, check
 from src.data.clips import parse_clip
@@ -364,7 +364,7 @@ def _prepare(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
     every section once (src/app/config.py): an unknown or missing key fails by name before anything runs."""
     name_run(cfg, list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else [])
     try:
-        check(cfg)
+        check(cfg, choices=CHOICES)
     except ConfigValueError as e:
         raise StageError(str(e)) from None
     validate(cfg, own)

@@ -196,3 +196,22 @@ def test_typed_settings_keep_values_as_given_and_refuse_null_nodes(compose):
         section(compose("sim.warp=null"), "sim")
     with pytest.raises(ConfigValueError, match="sim.warp.nconmax"):
         check(compose("sim.warp.nconmax=null"))
+
+
+def test_choice_options_are_checked_where_the_config_has_them(compose):
+    """Every option of `CHOICES` is a key of the composed config (a renamed key would leave its check
+    with nothing to read), every method preset and sim group passes, and a name none of the stages reads
+    is refused by key, with the names it may take."""
+    from src.app.config import CHOICES
+    from src.config_checks import ConfigValueError, check, matches
+
+    for method in ("ours", "ours_weld", "objdex", "task_aux", "kinematic", "maniptrans"):
+        for sim in ("auto", "cpu", "warp"):
+            cfg = compose(f"method={method}", f"sim={sim}")
+            check(cfg, choices=CHOICES)
+            for pattern, _ in CHOICES:
+                assert [k for k, _ in matches(cfg, pattern)] == [pattern], (method, sim, pattern)
+    with pytest.raises(ConfigValueError, match=r"^method.curriculum.type: expected one of none, virtual_controller, "):
+        check(compose("method.curriculum.type=linear"), choices=CHOICES)
+    with pytest.raises(ConfigValueError, match=r"^sim.integrator: expected one of euler, implicit, implicitfast, rk4"):
+        check(compose("sim.integrator=7"), choices=CHOICES)

@@ -181,6 +181,10 @@ def test_sweep_over_a_hyperparameter_runs_and_resumes_every_job(outputs):
             "method.rewards: no such setting; a method's own rewards are env.rewards",
         ),
         ("sim.warp=null", "sim.warp must be a mapping of settings, got null"),
+        ("env.actions.mode=absolut", "env.actions.mode: expected one of hybrid, absolute, residual, kinematic, got"),
+        ("env.virtual_controller.kind=spring", "env.virtual_controller.kind: expected one of pd, weld, got 'spring'"),
+        ("sim.backend=gpu", "sim.backend: expected one of auto, warp, cpu, got 'gpu'"),
+        ("rl.best_by=add_auc", "rl.best_by: expected one of task, eval, got 'add_auc'"),
         ("rl.ppo.lr=[1", "no viable alternative at input '[1'"),
     ],
 )

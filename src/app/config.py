@@ -14,9 +14,18 @@ from src.contact.settings import ContactSettings
 from src.data.settings import DataSettings
 from src.eval.settings import EvalSettings
 from src.retarget.settings import RetargetSettings
-from src.rl.settings import EnvSettings, MethodSettings, RLSettings
+from src.rl.settings import ACTION_MODES, BEST_BY, CURRICULUM_TYPES, EnvSettings, MethodSettings, RLSettings
 from src.settings import SettingsError, plain, typed
-from src.sim.settings import BenchSettings, PrebuildSettings, SimSettings
+from src.sim.settings import (
+    BACKENDS,
+    CONES,
+    CONTROLLERS,
+    INTEGRATORS,
+    SOLVERS,
+    BenchSettings,
+    PrebuildSettings,
+    SimSettings,
+)
 from src.sim.settings import check_keys as check_hand_keys
 
 T = TypeVar("T")
@@ -57,6 +66,19 @@ SECTIONS: dict[str, type] = {
 # the top level: the sections, the groups typed by their own code (a hand yaml by src.sim.handmodel, a clip
 # string by src.data.clips, the logger by src.rl.logger) and three values
 TOP_LEVEL = (*SECTIONS, "hand", "clip", "logger", "seed", "dry_run", "device")
+
+# the options that take one of a few names, with the names (defined by the stages that read them): a value
+# that is none of them fails before a stage starts (src/config_checks.py), not when its stage reaches it
+CHOICES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("sim.backend", BACKENDS),
+    ("sim.integrator", tuple(INTEGRATORS)),
+    ("sim.solver", tuple(SOLVERS)),
+    ("sim.cone", tuple(CONES)),
+    ("env.virtual_controller.kind", CONTROLLERS),
+    ("env.actions.mode", ACTION_MODES),
+    ("method.curriculum.type", CURRICULUM_TYPES),
+    ("rl.best_by", BEST_BY),
+)
 
 
 def section(cfg: DictConfig, key: str, cls: type[T] | None = None) -> T:

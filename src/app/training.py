@@ -33,7 +33,7 @@ from src.rl.env import BimanualEnv
 from src.rl.logger import Logger
 from src.rl.ppo import PPO
 from src.rl.rollout import collect, make_buffer, profiled
-from src.rl.settings import RLSettings
+from src.rl.settings import BEST_BY, RLSettings
 
 log = logging.getLogger("train")
 
@@ -301,8 +301,8 @@ class Trainer:
 def best_rule(rl: RLSettings) -> str:
     """`rl.best_by`, checked: what picks `best.pt`."""
     rule = rl.best_by
-    if rule not in ("task", "eval"):
-        raise StageError(f"rl.best_by '{rule}' is not one of task, eval")
+    if rule not in BEST_BY:
+        raise StageError(f"rl.best_by '{rule}' is not one of {', '.join(BEST_BY)}")
     if rule == "eval" and rl.eval_every <= 0:
         raise StageError("rl.best_by=eval picks best.pt by the in-training evaluations: set rl.eval_every > 0")
     return rule

@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from src import entry
-from src.app.config import plain, section
+from src.app.config import CHOICES, plain, section
 from src.app.store import Store
 from src.artifacts import SIDES
 from src.config_checks import ConfigValueError, check
@@ -68,7 +68,7 @@ def composed(name: str, overrides: list[str], defaults: dict[str, str] | None = 
 
     try:
         cfg = compose(overrides, defaults)
-        check(cfg)
+        check(cfg, choices=CHOICES)
     except (ConfigCompositionException, OverrideParseException) as e:
         print(f"{name}: {entry.composition_error(e)}", file=sys.stderr)
         sys.exit(2)

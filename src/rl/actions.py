@@ -15,9 +15,8 @@ from dataclasses import dataclass
 
 import torch
 
+from src.rl.settings import ACTION_MODES
 from src.sim.handmodel import HandModel
-
-MODES = ("hybrid", "absolute", "residual", "kinematic")
 
 
 @dataclass
@@ -41,8 +40,8 @@ class ActionMap:
         margin: tuple[float, float],
     ) -> ActionMap:
         """q_ref_act (T, 2, A) gives the clip's wrist range for the wide limits."""
-        if mode not in MODES:
-            raise ValueError(f"env.actions.mode '{mode}' is not one of {', '.join(MODES)}")
+        if mode not in ACTION_MODES:
+            raise ValueError(f"env.actions.mode '{mode}' is not one of {', '.join(ACTION_MODES)}")
         dev = q_ref_act.device
         t = lambda x: torch.as_tensor(x, dtype=torch.float32, device=dev)  # noqa: E731
         lower = torch.stack([t(sm.act_lower) for sm in hand.sides])

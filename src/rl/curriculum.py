@@ -37,6 +37,7 @@ from typing import Any
 
 import torch
 
+from src.rl.settings import CURRICULUM_TYPES
 from src.settings import SettingsError, typed
 from src.sim.virtual_controller import NDOF, Gains
 
@@ -278,4 +279,4 @@ def make_curriculum(
         )
     if kind == "maniptrans":
         return typed(ManipTransSchedule, {**c, "max_epochs": max_epochs}, "method.curriculum")
-    raise SettingsError(f"method.curriculum.type '{kind}' is not one of none, virtual_controller, maniptrans")
+    raise SettingsError(f"method.curriculum.type '{kind}' is not one of {', '.join(CURRICULUM_TYPES)}")

@@ -8,6 +8,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+# the options that take one of a few names (checked before a stage starts: src.app.config.CHOICES)
+ACTION_MODES = ("hybrid", "absolute", "residual", "kinematic")  # env.actions.mode (src/rl/actions.py)
+CURRICULUM_TYPES = ("none", "virtual_controller", "maniptrans")  # method.curriculum.type (src/rl/curriculum.py)
+BEST_BY = ("task", "eval")  # rl.best_by: what picks best.pt (src/app/training.py)
+
 
 @dataclass(frozen=True)
 class ActionSettings:

@@ -22,21 +22,13 @@ import mujoco
 
 from src.errors import StageError
 from src.sim.handmodel import HandModel, SideModel
-from src.sim.settings import SimSettings
+from src.sim.settings import CONES, INTEGRATORS, SOLVERS, SimSettings
 
 OBJECT = 1
 HAND = 2
 WORLD = 4
 SELF_BIT = {"left": 8, "right": 16}
 CROSS_BIT = {"left": (32, 64), "right": (64, 32)}  # (what this hand is, what it collides with)
-INTEGRATORS = {
-    "euler": "mjINT_EULER",
-    "implicit": "mjINT_IMPLICIT",
-    "implicitfast": "mjINT_IMPLICITFAST",
-    "rk4": "mjINT_RK4",
-}
-SOLVERS = {"newton": "mjSOL_NEWTON", "cg": "mjSOL_CG", "pgs": "mjSOL_PGS"}
-CONES = {"pyramidal": "mjCONE_PYRAMIDAL", "elliptic": "mjCONE_ELLIPTIC"}
 
 
 @dataclass

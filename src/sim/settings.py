@@ -94,6 +94,19 @@ class PrebuildSettings:
     threads: int
 
 
+# the options that take one of a few names (checked before a stage starts: src.app.config.CHOICES)
+BACKENDS = ("auto", "warp", "cpu")  # sim.backend: auto = warp when a CUDA device is visible, else cpu
+CONTROLLERS = ("pd", "weld")  # env.virtual_controller.kind (src.sim.world)
+# sim.integrator, sim.solver, sim.cone -> MuJoCo's enum names (src.sim.scene)
+INTEGRATORS = {
+    "euler": "mjINT_EULER",
+    "implicit": "mjINT_IMPLICIT",
+    "implicitfast": "mjINT_IMPLICITFAST",
+    "rk4": "mjINT_RK4",
+}
+SOLVERS = {"newton": "mjSOL_NEWTON", "cg": "mjSOL_CG", "pgs": "mjSOL_PGS"}
+CONES = {"pyramidal": "mjCONE_PYRAMIDAL", "elliptic": "mjCONE_ELLIPTIC"}
+
 GROUPS = ("finger", "wrist_rot", "wrist_trans")  # a hand's actuator groups, each with its gains
 # The keys a hand yaml may hold (conf/hand/<name>.yaml), nested nodes with theirs (None: a leaf, or a node
 # checked by its own reader: a side's `mimic` by mimic_of, `build` by src.sim.assets.build.build_settings).

@@ -10,10 +10,8 @@ import mujoco
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, add_sensors
 from src.sim.scene import build_scene
-from src.sim.settings import SimSettings
+from src.sim.settings import CONTROLLERS, SimSettings
 from src.sim.weld_controller import add_controller_welds
-
-CONTROLLERS = ("pd", "weld")
 
 
 def compile_scene(

@@ -12,14 +12,15 @@ import torch
 
 from src.sim.backends.base import SimBackend
 from src.sim.backends.cpu import CpuBackend
+from src.sim.settings import BACKENDS
 
 
 def resolve_backend(name: str) -> str:
     """auto -> warp when a CUDA device is visible, else cpu."""
     if name == "auto":
         return "warp" if torch.cuda.is_available() else "cpu"
-    if name not in ("warp", "cpu"):
-        raise ValueError(f"sim.backend '{name}' is not one of auto, warp, cpu")
+    if name not in BACKENDS:
+        raise ValueError(f"sim.backend '{name}' is not one of {', '.join(BACKENDS)}")
     return name
 
 
