@@ -1,7 +1,7 @@
 """The index of the current results (`results/index.yaml`), which `src.eval.report` turns into pages.
 
 The index holds what the files cannot say: for each results folder (one batch of runs or measurements,
-one command on one machine) the card, the date, the git revision that added it, the recipe (the method as
+one command on one machine) the card, the date, the git revision the runs were made at, the recipe (the method as
 it was then), the command and how many runs shared the card; for each table the question it answers and
 which folders, runs or files it reads. Every number in the report comes from the files (eval summaries,
 training logs, benchmark logs), never from the index. `load` checks the index and says in one line which
