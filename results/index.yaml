@@ -543,6 +543,28 @@ folders:
       went on three at a time from epochs 609-613 on a second machine; training loop 819-854 s per run. The
       curriculum's counts are the reference's scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from
       epoch 800).
+  h200-2026-12-24-reference-5:
+    card: NVIDIA H200
+    date: '2026-12-24'
+    git: 0e8c577
+    recipe: reference
+    command:
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=objdex seed=2 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=objdex seed=1 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    - python -m src.rl.train hand=allegro clip=lidbox-0-300 method=objdex seed=2 sim=warp rl.num_envs=4096 rl.max_epochs=1000
+      rl.eval_every=500
+    budget: 'rl.max_epochs=1000 of 4096 worlds x 16 steps (65.5 M samples) per run, all finished'
+    sharing: 3
+    note: Kernels compiled beforehand on a CPU and loaded. Trained with `ops/device/train.sh` over several device
+      calls, each stopped by `rl.max_minutes` and resumed from last.pt (fresh episodes, the same weights, optimiser
+      and curriculum state). The short clip's seed 2 trained epochs 1-356 three at a time on another H200 on
+      2026-12-24 (beside `h200-2026-12-24-reference-4`'s short-clip runs) and epochs 357-1000 two at a time with
+      the long clip's seed 1, which went on alone to epoch 699 and then two at a time with seed 2 to its end; seed
+      2 trained its last 61 epochs alone. About 90 k samples/s per run while two shared the card (160-180 k on the
+      card in all); training loop 540-836 s per run. The curriculum's counts are the reference's scaled to 1000
+      epochs.
   cpu-2026-12-22-reference-kinematic:
     card: CPU, 2 cores
     date: '2026-12-22'
@@ -637,10 +659,10 @@ tables:
     prose: >-
       Allegro; every run trained 1000 epochs of 4096 worlds x 16 steps (65.5 M samples), three or four runs
       sharing an H100 (training loop 17-24 minutes a run, about 174-200 k samples/s on the card in all) or two to
-      four sharing an H200 (14 minutes a run, 158-195 k samples/s on the card in all), with the
+      four sharing an H200 (9-14 minutes a run, 158-195 k samples/s on the card in all), with the
       curriculum's counts scaled to 1000 epochs (wait 20, gap 8, dial-back 100, gains 0 from epoch 800). A cell is
       the mean over seeds of each run's best checkpoint (20 deterministic episodes); n says how many seeds a cell
-      has so far. The `kinematic` column is the replay of the retargeted joints under today's defaults, on a CPU.
+      has. The `kinematic` column is the replay of the retargeted joints under today's defaults, on a CPU.
       `ours` lifts the short clip's box in two seeds of three (0.777 and 0.742) and stays at the floor in the
       third (0.350 for its best checkpoint, 0.397 for its last); no seed reaches 0.8. What separates the seeds is
       when the contact gate opens (mean weighted contact reward of the last 30 reset events >= 0.01): at epoch 427
@@ -654,10 +676,10 @@ tables:
       for; in both learning seeds the contact gate opened (epochs 311 and 455), but the length gate (the mean
       episode length of the last 30 reset events at least 297 steps) held most decays back, so kp was still 31
       and 42.5 after 9 and 6 decays when the hard stop came (seed 2 from epoch 601 to 799: a median 266 steps,
-      37 % of the episodes ending early under kp 42.5). `task_aux` and `objdex` stay at the floor on both clips;
-      the run-by-run table says why.
+      37 % of the episodes ending early under kp 42.5). `task_aux` and `objdex` stay at the floor on both clips in
+      all three seeds; the run-by-run table says why.
     folders: [h100-2026-12-22-reference, h100-2026-12-22-reference-2, h100-2026-12-23-reference-3,
-      h200-2026-12-24-reference-4, cpu-2026-12-22-reference-kinematic]
+      h200-2026-12-24-reference-4, h200-2026-12-24-reference-5, cpu-2026-12-22-reference-kinematic]
 
   - id: reference
     title: The reference's recipe, run by run
@@ -686,7 +708,12 @@ tables:
       146-149 steps in evaluation (0.293). Seed 2 (on an H200) went the same way: contact gate open at epoch
       455, 6 decays by epoch 585 (kp 42.5), none after; at the hard stop every episode ended early, at 24 steps,
       then at 127 by epoch 1000, and in evaluation the box followed the demonstration for 165 steps (0.336).
-      `task_aux` seed 2 and `objdex` seed 1 (H200) end by the early reset at 88-90 steps as the others do. The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
+      `task_aux` seed 2 and `objdex` seed 1 (H200) end by the early reset at 88-90 steps as the others do, and so
+      do `objdex`'s long-clip seeds 1 and 2 (89-92 steps). Its short-clip seed 2 learned, from epoch 450-500 on,
+      to keep its episodes going to 97-98 of the clip's 100 steps (episode task reward 0.60-0.63 a step, just over
+      the early reset's 0.6; 2-15 % of them ending early) without lifting the box: contact reward under 0.0007 a
+      step throughout, the box 5-8 cm from the demonstration, so its evaluation runs the whole clip at the floor
+      (0.397; floor 0.398). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
       method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
       and 0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
       demonstration has in contact a step, and over those slots a replayed link is a median 13-15 mm from the box
@@ -740,6 +767,12 @@ tables:
         label: objdex, short clip, seed 1 (H200)
       - path: h200-2026-12-24-reference-4/task_aux-allegro-lidbox-0-100-seed2
         label: task_aux, short clip, seed 2 (H200)
+      - path: h200-2026-12-24-reference-5/objdex-allegro-lidbox-0-100-seed2
+        label: objdex, short clip, seed 2 (H200)
+      - path: h200-2026-12-24-reference-5/objdex-allegro-lidbox-0-300-seed1
+        label: objdex, long clip, seed 1 (H200)
+      - path: h200-2026-12-24-reference-5/objdex-allegro-lidbox-0-300-seed2
+        label: objdex, long clip, seed 2 (H200)
 
   - id: time-to-solve
     title: Time to solve the short clip
