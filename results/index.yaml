@@ -711,9 +711,13 @@ tables:
       `task_aux` seed 2 and `objdex` seed 1 (H200) end by the early reset at 88-90 steps as the others do, and so
       do `objdex`'s long-clip seeds 1 and 2 (89-92 steps). Its short-clip seed 2 learned, from epoch 450-500 on,
       to keep its episodes going to 97-98 of the clip's 100 steps (episode task reward 0.60-0.63 a step, just over
-      the early reset's 0.6; 2-15 % of them ending early) without lifting the box: contact reward under 0.0007 a
-      step throughout, the box 5-8 cm from the demonstration, so its evaluation runs the whole clip at the floor
-      (0.397; floor 0.398). The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
+      the early reset's 0.6; 2-15 % of them ending early) by leaving the box alone: contact reward under 0.0007 a
+      step throughout, the box's rotation error 0.03-0.05 rad in the last epochs where seeds 0 and 1, whose hands
+      knock it, have 0.15-0.34, so the rotation term keeps the running task reward over 0.6 while the
+      demonstration lifts the box away from step 46 on. Its evaluation runs the whole clip at the floor (0.397;
+      floor 0.398); `python -m src.eval.terms` on its best checkpoint (C MuJoCo, 4 worlds): 0 of the
+      demonstration's 22-26 contact slots shared, its links 73-131 mm from the box over those slots, the box 12 cm from the demonstration
+      at the clip's end, the running task reward 0.65. The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
       method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
       and 0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
       demonstration has in contact a step, and over those slots a replayed link is a median 13-15 mm from the box
