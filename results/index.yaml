@@ -716,9 +716,9 @@ tables:
       knock it, have 0.15-0.34, so the rotation term keeps the running task reward over 0.6 while the
       demonstration lifts the box away from step 46 on. Its evaluation runs the whole clip at the floor (0.397;
       floor 0.398); `python -m src.eval.terms` on its best checkpoint (C MuJoCo, 4 worlds): 0 of the
-      demonstration's 22-26 contact slots shared, its links 73-131 mm from the box over those slots, the box 12 cm from the demonstration
-      at the clip's end, the running task reward 0.65. The replay under the same controller passes every gate on both clips (`python -m src.eval.terms
-      method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
+      demonstration's 22-26 contact slots shared, its links 73-131 mm from the box over those slots, the box
+      12 cm from the demonstration at the clip's end, the running task reward 0.65. The replay under the same
+      controller passes every gate on both clips (`python -m src.eval.terms method=ours clip=<clip>`: weighted contact 0.032 a step on the short clip, 0.033 on the long one; task 0.74
       and 0.72), although its links touch the box in only 1.2-1.3 of the 16-22 (hand, part, link) slots the
       demonstration has in contact a step, and over those slots a replayed link is a median 13-15 mm from the box
       (`gap_mm`, the mean over the 4 worlds). The trained policies' BC reward stays at 0.09-0.18 against the replay's 1.0 (finger targets are
