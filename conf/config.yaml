@@ -62,6 +62,8 @@ bench:                # python -m src.sim.bench (num_envs=..., steps=... are sho
   steps: 200            # control steps timed (after warm-up)
   warmup: 10
   profile: true         # time the parts of an environment step (physics, observation, reward, ...)
+  epochs: 50            # python -m src.rl.bench: training epochs timed, after warmup_epochs (graphs recorded)
+  warmup_epochs: 5
 
 prebuild:             # python -m src.sim.prebuild: a scene's MuJoCo Warp kernels compiled for a GPU, on any machine
   arch: 90              # CUDA compute capability of the card (H100 and H200: 90)

@@ -248,6 +248,17 @@ STAGES: dict[str, StageHelp] = {
         ),
         "python -m src.sim.bench sim=cpu num_envs=64 steps=100",
     ),
+    "rl.bench": StageHelp(
+        "src.rl.bench",
+        (
+            ("method", "a method that learns (and hand=, clip=, rl.*: any run)"),
+            ("rl.num_envs", "worlds"),
+            ("rl.horizon", "steps per world per epoch"),
+            ("bench.epochs", "epochs timed (after bench.warmup_epochs)"),
+            ("rl.capture", "auto | on | off: the rollout as one CUDA graph"),
+        ),
+        "python -m src.rl.bench rl=smoke bench.epochs=3",
+    ),
     "hands": StageHelp(
         "src.sim.hands",
         (_HAND, ("paths.outputs", "show's PNG goes to <outputs>/figures")),

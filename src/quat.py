@@ -24,7 +24,8 @@ def mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
 
 
 def conj(q: torch.Tensor) -> torch.Tensor:
-    return q * q.new_tensor([1.0, -1.0, -1.0, -1.0])
+    # no constant tensor: a host-to-device copy inside a captured CUDA graph is not allowed
+    return torch.cat((q[..., :1], -q[..., 1:]), dim=-1)
 
 
 def rotate(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
@@ -60,6 +61,9 @@ def angle_between(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     return 2.0 * torch.acos(dot)
 
 
-def about_axis(axis: torch.Tensor, angle: torch.Tensor) -> torch.Tensor:
-    """Quaternion (..., 4) rotating by `angle` (...) about the unit `axis` (3,)."""
-    return from_axis_angle(angle[..., None] * axis)
+def about_axis(axis: torch.Tensor | tuple[float, float, float], angle: torch.Tensor) -> torch.Tensor:
+    """Quaternion (..., 4) rotating by `angle` (...) about the unit `axis` (3,): a tensor, or three floats
+    (no constant tensor on the device, so it may run inside a captured CUDA graph)."""
+    if isinstance(axis, torch.Tensor):
+        return from_axis_angle(angle[..., None] * axis)
+    return from_axis_angle(torch.stack([angle * a for a in axis], dim=-1))

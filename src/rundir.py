@@ -40,6 +40,7 @@ UNNAMED_KEYS = (
     "prebuild",
     "rl.checkpoint_every",
     "rl.profile",
+    "rl.capture",
     "rl.max_minutes",  # a wall-clock safety net: a later call with more minutes continues the same run
     "rl.unstable_fraction",
     "rl.unstable_epochs",

@@ -294,3 +294,40 @@ def test_rollout_without_auto_reset_keeps_the_last_frame(world):
     again, alive_again = rollout(env, None)  # with the automatic reset the clip's end starts a new episode
     assert (env.t == 0).all()
     assert torch.equal(alive, alive_again) and torch.allclose(achieved, again)
+
+
+@pytest.mark.slow  # MuJoCo Warp on the CPU
+def test_warp_sensors_of_the_last_substep_only_change_nothing(world):
+    """The earlier substeps skip the sensors: state and sensors equal those of sensing every substep."""
+    pytest.importorskip("mujoco_warp")
+    from src.sim.backends.warp import WarpBackend
+
+    model = world["model"]
+    backends = [WarpBackend(model, 2, substeps=2, nconmax=16, sense_every_substep=e) for e in (True, False)]
+    g = torch.Generator().manual_seed(0)
+    for _ in range(6):
+        u = torch.rand(2, model.nu, generator=g) * 0.5
+        for b in backends:
+            b.ctrl.copy_(u)
+            b.step()
+    every, last = backends
+    assert torch.equal(every.qpos, last.qpos) and torch.equal(every.qvel, last.qvel)
+    assert torch.equal(every.sensordata, last.sensordata) and every.sensordata.abs().sum() > 0
+
+
+def test_the_step_keeps_its_state_in_place(world):
+    """A captured rollout (src/rl/graphed.py) replays the addresses it recorded: every tensor the step reads
+    again next time is written in place, never rebound."""
+    env = make_env(world, B=4)
+    env.set_gains(gains(4))
+    names = (*env.EPISODE_STATE, "_init_qpos")
+    before = {k: getattr(env, k) for k in names}
+    ctl = env.object_controller
+    gain_tensors = [getattr(ctl.gains, k) for k in ("kp", "kv", "force", "strength")]
+    for _ in range(T + 5):  # through the end of the clip: every world resets
+        env.step(torch.rand(4, env.act_dim) * 2 - 1)
+    env.set_gains(gains(4, kp=40.0))
+    env.load_state_dict(env.state_dict())
+    assert all(getattr(env, k) is v for k, v in before.items())
+    assert all(getattr(ctl.gains, k) is t for k, t in zip(("kp", "kv", "force", "strength"), gain_tensors, strict=True))
+    assert (ctl.gains.kp == 40.0).all()

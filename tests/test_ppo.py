@@ -9,6 +9,7 @@ import pytest
 import torch
 
 from src.app.env import ppo_config
+from src.rl.loss import ppo_loss
 from src.rl.ppo import PPO, RunningNorm
 from src.rl.rollout import collect, make_buffer
 
@@ -63,9 +64,9 @@ def test_ppo_learns_point_reach(reference):
     buf, obs = make_buffer(env, 20), env.observe()
     means = []
     for _ in range(40):
-        obs, infos = collect(env, ppo.act, buf, obs, ppo.reward_fn)
+        obs, infos = collect(env, ppo.explore, buf, obs, ppo.reward_fn)
         means.append(torch.stack([i["reward"] for i in infos]).mean().item())
-        stats = ppo.update(buf)
+        stats = ppo.update(buf, obs)
     assert {"loss_actor", "loss_critic", "kl", "lr"} <= stats.keys()
     assert sum(means[-5:]) / 5 > sum(means[:5]) / 5 + 0.15, means
     # value normalisation: the critic's statistics follow the (x 0.1 scaled) returns
@@ -82,9 +83,10 @@ def test_reference_settings(reference):
     assert (reference.init_log_std, reference.reward_scale, reference.minibatches, reference.critic_coef) == (
         0.0,
         0.1,
-        2,
+        2,  # the CPU preset's horizon 16: minibatches of num_envs x 8, as on the GPU
         4.0,
     )
+    assert (reference.shuffle, reference.advantage_norm) == (False, "batch")
     assert reference.mini_epochs(4096) == 5 and reference.mini_epochs(32) == 1 and reference.mini_epochs(12000) == 14
     ppo = PPO(4, 2, 8, dataclasses.replace(reference, hidden=(16, 8)), torch.device("cpu"))
     assert ppo.act(torch.zeros(1000, 4))[0].std().item() == pytest.approx(1.0, abs=0.1)  # initial std 1
@@ -92,15 +94,59 @@ def test_reference_settings(reference):
     assert any(p is trunk.weight for p in ppo.nets.critic.parameters())  # one trunk for both
 
 
+def test_gpu_preset_is_the_reference_epoch(compose, monkeypatch):
+    """On a GPU: 4096 worlds x 32 steps (rl_games' horizon_length), minibatches of 4096 x 8 taken as
+    contiguous slices, 5 mini-epochs, advantages normalised over the batch, 5000 epochs."""
+    from omegaconf import OmegaConf
+
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
+    rl = OmegaConf.to_container(compose().rl, resolve=True)
+    assert (rl["num_envs"], rl["horizon"], rl["max_epochs"]) == (4096, 32, 5000)
+    ppo = rl["ppo"]
+    assert rl["num_envs"] * rl["horizon"] // ppo["minibatches"] == 4096 * 8
+    assert (ppo["shuffle"], ppo["advantage_norm"], ppo["epochs"]) == (False, "batch", "auto")
+
+
+def test_minibatches_are_contiguous_slices_unless_shuffled(reference, monkeypatch):
+    env = PointReach(16)
+    seen: dict[bool, list[torch.Tensor]] = {}
+    for shuffle in (False, True):
+        cfg = dataclasses.replace(reference, hidden=(16,), epochs=2, minibatches=4, shuffle=shuffle)
+        ppo = PPO(env.obs_dim, env.act_dim, env.num_envs, cfg, env.device)
+        buf, obs = make_buffer(env, 8), env.observe()
+        obs, _ = collect(env, ppo.explore, buf, obs, ppo.reward_fn)
+        flat = buf["observation"].reshape(-1, env.obs_dim).clone()
+        step = ppo._step
+        got = seen[shuffle] = []
+        monkeypatch.setattr(ppo, "_step", lambda mb, step=step, got=got: got.append(mb["observation"]) or step(mb))
+        ppo.update(buf, obs)
+        assert len(got) == 2 * 4
+        if not shuffle:  # world-major order, as rl_games flattens (worlds, steps)
+            for j, mb in enumerate(got):
+                assert torch.equal(mb, flat[(j % 4) * 32 : (j % 4 + 1) * 32])
+    assert not all(torch.equal(a, b) for a, b in zip(seen[True], seen[False], strict=True))
+
+
+def test_advantages_are_normalised_over_the_batch(reference):
+    env = PointReach(16)
+    ppo = PPO(env.obs_dim, env.act_dim, env.num_envs, dataclasses.replace(reference, hidden=(16,)), env.device)
+    buf, obs = make_buffer(env, 8), env.observe()
+    obs, _ = collect(env, ppo.explore, buf, obs, ppo.reward_fn)
+    adv = ppo.advantages(buf, obs)["advantage"]
+    assert abs(adv.mean().item()) < 1e-5 and adv.std().item() == pytest.approx(1.0, abs=1e-4)
+
+
 def test_the_critic_loss_trains_the_shared_trunk(reference):
     env = PointReach(16)
-    ppo = PPO(env.obs_dim, env.act_dim, env.num_envs, dataclasses.replace(reference, hidden=(16, 8)), env.device)
+    cfg = dataclasses.replace(reference, hidden=(16, 8), bounds_coef=0.0)
+    ppo = PPO(env.obs_dim, env.act_dim, env.num_envs, cfg, env.device)
     buf, obs = make_buffer(env, 8), env.observe()
-    collect(env, ppo.act, buf, obs, ppo.reward_fn)
-    ppo.gae(buf)
+    obs, _ = collect(env, ppo.explore, buf, obs, ppo.reward_fn)
+    data = ppo.advantages(buf, obs)
     trunk = [m for m in ppo.nets.actor.modules() if isinstance(m, torch.nn.Linear)][0]
-    out = ppo.loss(buf.reshape(-1))
-    grad = torch.autograd.grad(out["loss_critic"], trunk.weight, allow_unused=True)[0]
+    loc, scale, value = ppo.nets.heads(data["observation"])
+    total, _ = ppo_loss(loc.detach(), scale.detach(), value, data, cfg)  # the critic's part alone
+    grad = torch.autograd.grad(total, trunk.weight, allow_unused=True)[0]
     assert grad is not None and grad.abs().sum() > 0
 
 

@@ -174,7 +174,10 @@ def test_sweep_over_a_hyperparameter_runs_and_resumes_every_job(outputs):
         ("rl.num_envz=4", "rl.num_envz: no such setting"),
         ("+rl.num_envz=4", "rl.num_envz is not a setting (expected one of best_by, "),
         ("+env.rewards.beta=3", "env.rewards.beta is not a setting"),
-        ("+bench.foo=1", "bench.foo is not a setting (expected one of num_envs, profile, steps, warmup)"),
+        (
+            "+bench.foo=1",
+            "bench.foo is not a setting (expected one of epochs, num_envs, profile, steps, warmup, warmup_epochs)",
+        ),
         ("+foo=1", "foo is not a setting (expected one of bench, clip, contact, data,"),
         (
             "method.rewards.task_betas=[1,2,3]",

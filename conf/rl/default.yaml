@@ -2,15 +2,18 @@
 # the machine: ${if_cuda:<gpu>,<cpu>} resolves to the first value when CUDA is visible.
 name: default
 num_envs: ${if_cuda:4096,32}   # worlds (reference example: 4096; the paper's runs: 12,000)
-horizon: 16                    # steps per world per epoch
+horizon: ${if_cuda:32,16}      # steps per world per epoch (reference: 32, rl_games' horizon_length; its script's
+                               # --horizon 16 sets a key that rl_games never reads)
 max_epochs: ${if_cuda:5000,600}  # the budget, in epochs (one rollout + one PPO update each; reference: 5000)
 max_minutes: ${if_cuda:600,15}   # a wall-clock safety net only: training stops there even before max_epochs
-eval_every: ${if_cuda:100,50}  # epochs between deterministic ADD-AUC evaluations (0: only at the end)
-checkpoint_every: 10
+eval_every: ${if_cuda:500,50}  # epochs between deterministic ADD-AUC evaluations (0: only at the end)
+checkpoint_every: ${if_cuda:250,10}  # epochs between last.pt saves (written in the background; a stop saves it too)
 unstable_fraction: 0.5       # training stops with an error when more than this share of the world-steps are
 unstable_epochs: 3           # unstable or non-finite in this many epochs in a row (0: never)
 best_by: task                # best.pt: task (highest mean task reward of the last 100 episodes once the
                              # curriculum has settled, the reference's rule) or eval (highest in-training ADD-AUC)
+capture: auto                # auto: on a CUDA backend, each epoch's rollout replays one CUDA graph (src/rl/graphed.py);
+                             # on: the same, an error where it cannot; off: eager steps (what the CPU runs)
 profile: false               # log the policy / environment / reward share of each collection (synchronises
                              # the GPU around each part, so a little slower)
 ppo:
@@ -27,7 +30,11 @@ ppo:
   critic_coef: 4.0           # weight of (V - R)^2 / 2, rl_games' convention
   clip_value: true
   epochs: auto               # mini-epochs per update; auto: max(1, int(5 num_envs / 4096)) (reference)
-  minibatches: 2             # minibatch = num_envs x horizon / this (reference: num_envs x 8 at horizon 16)
+  minibatches: ${if_cuda:4,2}  # minibatch = num_envs x horizon / this (reference: num_envs x 8, i.e. 4 at horizon 32)
+  shuffle: false             # false: minibatches are contiguous slices of the batch, as rl_games takes them;
+                             # true: a new random permutation each mini-epoch (the former default)
+  advantage_norm: batch      # batch: advantages normalised once over the whole batch (rl_games); minibatch: per
+                             # minibatch, as TorchRL's ClipPPOLoss (the former default)
   max_grad_norm: 1.0
   init_log_std: 0.0          # a fixed-at-start, learned log std; 0: std 1 (reference)
   init_mean_scale: 0.01      # bound of the uniform init of the action-mean layer's weights

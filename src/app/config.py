@@ -14,7 +14,16 @@ from src.contact.settings import ContactSettings
 from src.data.settings import DataSettings
 from src.eval.settings import EvalSettings
 from src.retarget.settings import RetargetSettings
-from src.rl.settings import ACTION_MODES, BEST_BY, CURRICULUM_TYPES, EnvSettings, MethodSettings, RLSettings
+from src.rl.settings import (
+    ACTION_MODES,
+    ADVANTAGE_NORMS,
+    BEST_BY,
+    CAPTURE,
+    CURRICULUM_TYPES,
+    EnvSettings,
+    MethodSettings,
+    RLSettings,
+)
 from src.settings import SettingsError, plain, typed
 from src.sim.settings import (
     BACKENDS,
@@ -78,6 +87,8 @@ CHOICES: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("env.actions.mode", ACTION_MODES),
     ("method.curriculum.type", CURRICULUM_TYPES),
     ("rl.best_by", BEST_BY),
+    ("rl.capture", CAPTURE),
+    ("rl.ppo.advantage_norm", ADVANTAGE_NORMS),
 )
 
 

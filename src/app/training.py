@@ -30,10 +30,12 @@ from src.rl import signals
 from src.rl.conditions import Conditions
 from src.rl.curriculum import TERMS, ManipTransSchedule, VirtualControllerCurriculum, make_curriculum
 from src.rl.env import BimanualEnv
+from src.rl.graphed import CapturedRollout
 from src.rl.logger import Logger
 from src.rl.ppo import PPO
 from src.rl.rollout import collect, make_buffer, profiled
-from src.rl.settings import BEST_BY, RLSettings
+from src.rl.settings import BEST_BY, CAPTURE, RLSettings
+from src.sim.timing import sync
 
 log = logging.getLogger("train")
 
@@ -98,6 +100,8 @@ class Trainer:
         self.eval_env: BimanualEnv | None = None
         self.finished = False
         self.obs: torch.Tensor | None = None  # the rollout's next observation
+        self.collector = None  # what collects an epoch (`_rollout`), once `run` has started
+        self.saver = ckpt.BackgroundSaver()
         self.resumed_env: dict | None = None  # the environment's snapshot of the checkpoint resumed from
         self.unstable_run = 0  # consecutive epochs with too many unstable worlds
 
@@ -137,8 +141,15 @@ class Trainer:
         if "env" in s:
             self.resumed_env = {"env": s["env"], "obs": s["obs"]}
 
-    def save(self, name: str) -> None:
-        ckpt.save(self.run_dir / f"{name}.pt", self.state(with_env=name == "last"))
+    def save(self, name: str, background: bool = True) -> None:
+        """best.pt or last.pt (with the episodes in flight); written by a worker thread while training goes on,
+        or now (`background=False`, after the earlier writes have finished)."""
+        path, state = self.run_dir / f"{name}.pt", self.state(with_env=name == "last")
+        if background:
+            self.saver.save(path, state)
+        else:
+            self.saver.wait()
+            ckpt.save(path, state)
 
     # ----------------------------------------------------------------------------- the loop
     def run(self) -> None:
@@ -166,18 +177,20 @@ class Trainer:
             self.max_epochs,
         )
         parts: dict[str, float] = {}  # rl.profile: seconds per part of the collection, per iteration
-        stepper, policy, reward_fn = env, self.ppo.act, self.ppo.reward_fn
+        stepper, policy, reward_fn = env, self.ppo.explore, self.ppo.reward_fn
         if self.rl.profile:
             stepper, policy, reward_fn = profiled(env, policy, reward_fn, parts)
+        self.collector = collect_epoch = self._rollout(stepper, policy, buffer, reward_fn)
         while (
             not signals.stop_requested() and self.iteration < self.max_epochs and time.perf_counter() - start < budget
         ):
             t0 = time.perf_counter()
             parts.clear()
-            obs, infos = collect(stepper, policy, buffer, obs, reward_fn)
+            obs, infos = collect_epoch(obs)
             self.obs = obs
+            sync(env.device)  # the update's and the collection's times apart (one wait an epoch)
             t1 = time.perf_counter()
-            update = self.ppo.update(buffer)
+            update = self.ppo.update(buffer, obs)
             t2 = time.perf_counter()
             if not all(math.isfinite(v) for v in update.values()):
                 raise StageError(f"iteration {self.iteration}: non-finite PPO losses {update}; stopping (see log.csv)")
@@ -207,6 +220,7 @@ class Trainer:
             logger.log(row)
             if self.iteration % self.rl.checkpoint_every == 0:
                 self.save("last")
+        self.saver.wait()  # the epochs' checkpoints are on disk before the final ones
         self.finished = self.iteration >= self.max_epochs
         if not self.finished:
             log.info(
@@ -215,11 +229,24 @@ class Trainer:
                 self.iteration,
                 self.max_epochs,
             )
-        self.save("last")
+        self.save("last", background=False)
         if not (self.run_dir / "best.pt").exists():
-            self.save("best")
+            self.save("best", background=False)
         logger.close()
         self._write_policy_artifact()
+
+    def _rollout(self, stepper, policy, buffer, reward_fn):
+        """`rollout(obs) -> (obs, infos)`: an epoch's collection, replayed from a CUDA graph (`rl.capture`)
+        where the backend can record one, else the eager steps."""
+        mode, env = self.rl.capture, self.env
+        if mode not in CAPTURE:
+            raise StageError(f"rl.capture '{mode}' is not one of {', '.join(CAPTURE)}")
+        why_not = capture_unavailable(env, self.rl.profile)
+        if mode == "on" and why_not:
+            raise StageError(f"rl.capture=on: the rollout cannot be recorded as a CUDA graph here ({why_not})")
+        if mode == "off" or why_not:
+            return lambda obs: collect(stepper, policy, buffer, obs, reward_fn)
+        return CapturedRollout(env, policy, buffer, reward_fn, warmup=lambda o: self.ppo.act(o, deterministic=True))
 
     def _check_stability(self, bad: int, world_steps: int) -> None:
         """Stop with a clear error when more than rl.unstable_fraction of the world-steps were unstable (or
@@ -296,6 +323,17 @@ class Trainer:
             Provenance("train", plain(self.cfg)),
             {"checkpoints": ["best.pt", "last.pt"], "iteration": self.iteration, "obs_dim": self.env.obs_dim},
         )
+
+
+def capture_unavailable(env: BimanualEnv, profile: bool) -> str | None:
+    """Why an epoch's rollout cannot be one CUDA graph here, or None when it can."""
+    if not env.backend.capturable:
+        return f"the {type(env.backend).__name__} on {env.device} records no CUDA graph"
+    if env.controller != "pd":
+        return f"env.virtual_controller.kind={env.controller} keeps state the graph would not see"
+    if profile:
+        return "rl.profile=true times each part with synchronisations"
+    return None
 
 
 def best_rule(rl: RLSettings) -> str:

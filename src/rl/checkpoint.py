@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import random
 import tempfile
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -46,6 +47,45 @@ def save(path: Path, payload: dict[str, Any]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def to_host(payload: Any) -> Any:
+    """A copy of `payload` whose tensors live in host memory and share nothing with the originals (which
+    training goes on changing in place)."""
+    if isinstance(payload, torch.Tensor):
+        t = payload.detach()
+        return t.cpu() if t.device.type != "cpu" else t.clone()
+    if isinstance(payload, dict):
+        return {k: to_host(v) for k, v in payload.items()}
+    if isinstance(payload, list | tuple):
+        return type(payload)(to_host(v) for v in payload)
+    return payload
+
+
+class BackgroundSaver:
+    """`save` in a worker thread, one file at a time: the payload is copied to host memory on the caller's
+    thread (a consistent snapshot), the pickling and the disk write go on while training continues. A
+    failed write raises at the next `save` or at `wait`."""
+
+    def __init__(self) -> None:
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="checkpoint")
+        self._pending: Future | None = None
+
+    def save(self, path: Path, payload: dict[str, Any]) -> None:
+        snapshot = to_host(payload)
+        self.wait()
+        self._pending = self._pool.submit(save, path, snapshot)
+
+    def wait(self) -> None:
+        pending, self._pending = self._pending, None
+        if pending is not None:
+            pending.result()
+
+    def close(self) -> None:
+        try:
+            self.wait()
+        finally:
+            self._pool.shutdown(wait=True)
 
 
 def load(path: Path, device: torch.device | str = "cpu") -> dict[str, Any]:

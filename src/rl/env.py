@@ -164,7 +164,7 @@ class BimanualEnv:
         self.set_conditions(Conditions.from_state_dict(state["conditions"], self.device))
         self.backend.load_state_dict(state["backend"])
         for k, v in state["episodes"].items():
-            setattr(self, k, v.to(self.device))
+            getattr(self, k).copy_(v)  # in place: a captured rollout (src/rl/graphed.py) reads these buffers
 
     # ------------------------------------------------------------------------------------ the step
     def reset(self, mask: torch.Tensor, start: torch.Tensor | None = None) -> None:
@@ -180,17 +180,17 @@ class BimanualEnv:
         if self.layout.contacts is not None:  # acceleration-stage sensors are not refreshed by a reset
             idx = self.layout.contacts.flatten()
             b.sensordata[:, idx] = torch.where(mask[:, None], 0.0, b.sensordata[:, idx])
-        m = mask[:, None, None]
-        self.targets = torch.where(m, self.task.q_ref_act[start], self.targets)
-        self.t = torch.where(mask, start, self.t)
-        self.steps = torch.where(mask, 0, self.steps)
-        self.counted = torch.where(mask, start == 0, self.counted)
-        self.ep_sums = torch.where(mask[:, None], 0.0, self.ep_sums)
+        # in place, as everywhere in the step: a captured rollout (src/rl/graphed.py) replays these addresses
+        self.targets.copy_(torch.where(mask[:, None, None], self.task.q_ref_act[start], self.targets))
+        self.t.copy_(torch.where(mask, start, self.t))
+        self.steps.masked_fill_(mask, 0)
+        self.counted.copy_(torch.where(mask, start == 0, self.counted))
+        self.ep_sums.masked_fill_(mask[:, None], 0.0)
 
     def _apply(self, action: torch.Tensor) -> None:
         b, L, B = self.backend, self.layout, self.num_envs
         nxt = (self.t + 1).clamp(max=self.T - 1)
-        self.targets = self.actions.targets(action.view(B, 2, -1), self.task.q_ref_act[nxt])
+        self.targets.copy_(self.actions.targets(action.view(B, 2, -1), self.task.q_ref_act[nxt]))
         b.ctrl[:, L.ctrl.flatten()] = self.targets.flatten(1).to(b.ctrl.dtype)
         if self.object_controller is not None:
             self.object_controller.apply(nxt)
@@ -255,7 +255,8 @@ class BimanualEnv:
         action = action.to(self.device, torch.float32).clamp(-1.0, 1.0)
         self._apply(action)
         self.backend.step()
-        self.t, self.steps = self.t + 1, self.steps + 1
+        self.t += 1
+        self.steps += 1
         s = self.read()
         unstable = self.backend.unstable()
         terms = self.reward_terms(s, action)

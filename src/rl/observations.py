@@ -28,7 +28,7 @@ from src.rl.settings import ObsScales
 
 def top_quat(obj: torch.Tensor) -> torch.Tensor:
     """(B, 8) object state -> (B, 4) orientation of the top part."""
-    return quat.mul(obj[:, 3:7], quat.about_axis(obj.new_tensor(HINGE_AXIS), obj[:, 7]))
+    return quat.mul(obj[:, 3:7], quat.about_axis(HINGE_AXIS, obj[:, 7]))
 
 
 def to_object_frame(points: torch.Tensor, obj: torch.Tensor) -> torch.Tensor:
@@ -92,7 +92,7 @@ def tip_distances(tips: torch.Tensor, obj: torch.Tensor, probes: torch.Tensor) -
     """
     B = obj.shape[0]
     local = to_object_frame(tips, obj).flatten(1, 2)  # (B, 2 nt, 3) base frame
-    q_top = quat.about_axis(obj.new_tensor(HINGE_AXIS), obj[:, 7])  # (B, 4) top part in the base frame
+    q_top = quat.about_axis(HINGE_AXIS, obj[:, 7])  # (B, 4) top part in the base frame
     in_top = quat.rotate(quat.conj(q_top)[:, None], local)  # (B, 2 nt, 3) top part frame
     out = []
     for pts, part in ((local, probes[0]), (in_top, probes[1])):

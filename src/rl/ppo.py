@@ -23,10 +23,10 @@ from tensordict import TensorDict
 from tensordict.nn import AddStateIndependentNormalScale, TensorDictModule
 from torch import nn
 from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor, ValueOperator
-from torchrl.objectives import ClipPPOLoss
-from torchrl.objectives.value import GAE
+from torchrl.objectives.value.functional import generalized_advantage_estimate
 
-from src.rl.settings import PPOConfig
+from src.rl.loss import normal_log_prob, normalize_advantages, ppo_loss
+from src.rl.settings import ADVANTAGE_NORMS, PPOConfig
 
 
 class RunningNorm(nn.Module):
@@ -96,10 +96,25 @@ class Denormalize(nn.Module):
 @dataclass
 class Networks:
     actor: ProbabilisticActor
-    critic: ValueOperator  # normalised values: what the loss trains
-    value: ValueOperator  # de-normalised values: what GAE reads
+    critic: ValueOperator  # normalised values
+    value: ValueOperator  # de-normalised values
     obs_norm: RunningNorm
     value_stats: RunningNorm
+    # the same layers, for `heads`: the trunks (one module when shared), the mean and scale, the value head
+    actor_trunk: nn.Module
+    critic_trunk: nn.Module
+    mean: nn.Linear
+    scale: AddStateIndependentNormalScale
+    value_head: nn.Linear
+    denormalize: Denormalize
+
+    def heads(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """obs (N, O) -> the action mean and std (N, A) and the normalised value (N, 1), from one pass of a
+        shared trunk (what `actor` and `critic` compute, each with its own pass)."""
+        h = self.actor_trunk(obs)
+        loc, scale = self.scale(self.mean(h))
+        v = self.value_head(h if self.critic_trunk is self.actor_trunk else self.critic_trunk(obs))
+        return loc, scale, v
 
 
 def make_networks(obs_dim: int, act_dim: int, cfg: PPOConfig) -> Networks:
@@ -124,11 +139,13 @@ def make_networks(obs_dim: int, act_dim: int, cfg: PPOConfig) -> Networks:
         distribution_class=IndependentNormal,
         return_log_prob=True,
     )
-    head = nn.Sequential(critic_trunk, nn.Linear(width, 1))
+    value_head = nn.Linear(width, 1)
+    head = nn.Sequential(critic_trunk, value_head)
     stats = RunningNorm(1)
+    denormalize = Denormalize(stats, cfg.normalize_value)
     critic = ValueOperator(head, in_keys=["observation"])
-    value = ValueOperator(nn.Sequential(head, Denormalize(stats, cfg.normalize_value)), in_keys=["observation"])
-    return Networks(actor, critic, value, norm, stats)
+    value = ValueOperator(nn.Sequential(head, denormalize), in_keys=["observation"])
+    return Networks(actor, critic, value, norm, stats, actor_trunk, critic_trunk, mean, scale, value_head, denormalize)
 
 
 @dataclass
@@ -144,23 +161,13 @@ class PPO:
 
     def __post_init__(self) -> None:
         c = self.cfg
+        if c.advantage_norm not in ADVANTAGE_NORMS:
+            raise ValueError(f"rl.ppo.advantage_norm '{c.advantage_norm}' is not one of {', '.join(ADVANTAGE_NORMS)}")
         self.nets = make_networks(self.obs_dim, self.act_dim, c)
         self.actor, self.critic, self.obs_norm = self.nets.actor, self.nets.critic, self.nets.obs_norm
         for m in (self.nets.actor, self.nets.value):
             m.to(self.device)
         self.reward_fn = ReturnNorm(self.num_envs, c.gamma, c.reward_scale, c.normalize_return).to(self.device)
-        self.gae = GAE(gamma=c.gamma, lmbda=c.lmbda, value_network=self.nets.value, average_gae=False)
-        self.loss = ClipPPOLoss(
-            self.nets.actor,
-            self.nets.critic,
-            clip_epsilon=c.clip,
-            entropy_coeff=c.entropy,
-            critic_coeff=0.5 * c.critic_coef,  # TorchRL's l2 is (V - R)^2, rl_games weighs (V - R)^2 / 2
-            loss_critic_type="l2",
-            normalize_advantage=True,
-            clip_value=c.clip if c.clip_value else None,
-            functional=False,  # a shared trunk must learn from both losses
-        )
         params = list(self.nets.actor.parameters()) + list(self.nets.value.parameters())
         self.params = list({id(p): p for p in params}.values())
         self.epochs = c.mini_epochs(self.num_envs)
@@ -173,36 +180,81 @@ class PPO:
         loc, scale = self._loc_scale(obs)
         if deterministic:
             return loc, torch.zeros(obs.shape[0], device=obs.device)
-        dist = IndependentNormal(loc, scale)
-        a = dist.sample()
-        return a, dist.log_prob(a)
+        a = torch.normal(loc, scale)
+        return a, normal_log_prob(a, loc, scale)
+
+    @torch.no_grad()
+    def explore(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """What the rollout asks: obs (N, O) -> a sampled action (N, A), its log prob (N,) and the state's
+        value (N,) in reward units, from one pass of the trunk; GAE reads these values instead of
+        evaluating the critic again over the rollout.
+
+        The sample and its log prob are what `IndependentNormal(loc, scale)` gives, written out: the
+        distribution's argument checks read values back to the host (several waits a step, and none are
+        allowed in a captured rollout)."""
+        loc, scale, v = self.nets.heads(obs)
+        a = torch.normal(loc, scale)
+        return a, normal_log_prob(a, loc, scale), self.nets.denormalize(v).squeeze(-1)
+
+    @torch.no_grad()
+    def value(self, obs: torch.Tensor) -> torch.Tensor:
+        """obs (N, O) -> (N,) the critic's value in reward units."""
+        return self.nets.value.module(obs).squeeze(-1)
 
     def _loc_scale(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         td = TensorDict({"observation": obs}, batch_size=obs.shape[:1])
         self.actor.get_dist_params(td)
         return td["loc"], td["scale"]
 
-    def update(self, batch: TensorDict) -> dict[str, float]:
-        """One PPO update on a rollout `batch` [N, T] with observation, action, action_log_prob, next/*."""
-        with torch.no_grad():
-            self.gae(batch)  # advantage, value_target and state_value, in (scaled) reward units
-            if self.cfg.normalize_value:  # the critic's targets and old values in its normalised units
-                stats = self.nets.value_stats
-                stats.update(batch["value_target"].reshape(-1, 1))
-                for key in ("value_target", "state_value"):
-                    batch[key] = (batch[key] - stats.mean) / stats.std()
-        flat = batch.reshape(-1)
-        n = flat.shape[0]
+    @torch.no_grad()
+    def advantages(self, batch: TensorDict, next_obs: torch.Tensor) -> dict[str, torch.Tensor]:
+        """GAE over a rollout `batch` [N, T] whose `state_value` the rollout wrote; `next_obs` (N, O) follows
+        its last step. Returns the flat (N T, ...) minibatch inputs: advantage and value_target (reward
+        units), value_target and state_value in the critic's normalised units with `normalize_value`.
+
+        The value after step t is the state value of step t + 1 (an episode that ends there ends with a
+        terminal step, whose next value GAE does not read), and after the last step that of `next_obs`."""
+        c = self.cfg
+        value = batch["state_value"]  # (N, T, 1)
+        after = torch.cat((value[:, 1:], self.value(next_obs)[:, None, None]), dim=1)
+        nxt = batch["next"]
+        adv, target = generalized_advantage_estimate(
+            c.gamma, c.lmbda, value, after, nxt["reward"], nxt["done"], nxt["terminated"]
+        )
+        old = value
+        if c.normalize_value:  # the critic's targets and old values in its normalised units
+            stats = self.nets.value_stats
+            stats.update(target.reshape(-1, 1))
+            target, old = (target - stats.mean) / stats.std(), (value - stats.mean) / stats.std()
+        if c.advantage_norm == "batch":
+            adv = normalize_advantages(adv)
+        flat = lambda x: x.reshape(-1, *x.shape[2:])  # noqa: E731 (N, T, ...) -> (N T, ...), world by world
+        return {
+            "observation": flat(batch["observation"]),
+            "action": flat(batch["action"]),
+            "action_log_prob": flat(batch["action_log_prob"]),
+            "advantage": flat(adv),
+            "value_target": flat(target),
+            "state_value": flat(old),
+        }
+
+    def update(self, batch: TensorDict, next_obs: torch.Tensor) -> dict[str, float]:
+        """One PPO update on a rollout `batch` [N, T] (observation, action, action_log_prob, state_value,
+        next/reward, next/done, next/terminated) whose last step is followed by `next_obs` (N, O)."""
+        data = self.advantages(batch, next_obs)
+        n = data["observation"].shape[0]
         mb = max(1, n // self.cfg.minibatches)
         stats_out: dict[str, list[torch.Tensor]] = {}
         for _ in range(self.epochs):
-            perm = torch.randperm(n, device=flat.device)
+            perm = torch.randperm(n, device=data["observation"].device) if self.cfg.shuffle else None
             for i in range(0, n - mb + 1, mb):
-                out = self._step(flat[perm[i : i + mb]])
+                # rl_games' minibatches are contiguous slices of the flat batch (views, no copy)
+                idx = perm[i : i + mb] if perm is not None else slice(i, i + mb)
+                out = self._step({k: v[idx] for k, v in data.items()})
                 for k, v in out.items():
                     stats_out.setdefault(k, []).append(v)
             recent = stats_out["kl"][-self.cfg.minibatches :]
-            self._adapt_lr(torch.stack(recent).mean().item())  # the one host sync per epoch
+            self._adapt_lr(torch.stack(recent).mean().item())  # one wait per mini-epoch
         # after the update: the loss must see the normaliser the rollout's log-probs were computed with
         self.obs_norm.update(batch["observation"])
         values = torch.stack([torch.stack(v).mean() for v in stats_out.values()]).tolist()
@@ -210,28 +262,15 @@ class PPO:
         result["lr"] = self.lr
         return result
 
-    def _step(self, mb: TensorDict) -> dict[str, torch.Tensor]:
-        out = self.loss(mb)
-        bounds = torch.zeros((), device=self.device)
-        if self.cfg.bounds_coef > 0:
-            loc, _ = self._loc_scale(mb["observation"])
-            bounds = ((loc - 1.1).clamp(min=0) ** 2 + (-1.1 - loc).clamp(min=0) ** 2).sum(-1).mean()
-        total = (
-            out["loss_objective"] + out["loss_critic"] + out.get("loss_entropy", 0.0) + self.cfg.bounds_coef * bounds
-        )
+    def _step(self, mb: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        loc, scale, value = self.nets.heads(mb["observation"])
+        total, terms = ppo_loss(loc, scale, value, mb, self.cfg)
         self.optim.zero_grad(set_to_none=True)
         total.backward()
         grad = torch.nn.utils.clip_grad_norm_(self.params, self.cfg.max_grad_norm)
         self.optim.step()
         # detached device scalars: reading them here would stall the GPU once per value and minibatch
-        return {
-            "loss_actor": out["loss_objective"].detach(),
-            "loss_critic": out["loss_critic"].detach(),
-            "kl": out["kl_approx"].detach(),
-            "clip_fraction": out["clip_fraction"].detach(),
-            "entropy": out["entropy"].detach(),
-            "grad_norm": grad.detach(),
-        }
+        return {**terms, "grad_norm": grad.detach()}
 
     def _adapt_lr(self, kl: float) -> None:
         if kl > 2.0 * self.cfg.kl_target:

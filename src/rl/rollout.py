@@ -44,6 +44,7 @@ def make_buffer(env: BatchedEnv, horizon: int) -> TensorDict:
             "observation": z(O),
             "action": z(A),
             "action_log_prob": z(),
+            "state_value": z(1),
             "next": {
                 "observation": z(O),
                 "reward": z(1),
@@ -61,16 +62,18 @@ def collect(
 ) -> tuple[torch.Tensor, list[dict]]:
     """Fill `buffer` [N, T] starting from `obs` (N, O); return the last observation and per-step infos.
 
-    `policy(obs) -> (action, log_prob)`; `reward_fn(reward, done) -> reward` rescales rewards for learning.
+    `policy(obs) -> (action, log_prob, value)`; `reward_fn(reward, done) -> reward` rescales rewards for
+    learning.
     """
     infos = []
     for t in range(buffer.shape[1]):
-        action, logp = policy(obs)
+        action, logp, value = policy(obs)
         next_obs, reward, done, info = env.step(action)
         learn_reward = reward_fn(reward, done) if reward_fn is not None else reward
         buffer["observation"][:, t] = obs
         buffer["action"][:, t] = action
         buffer["action_log_prob"][:, t] = logp
+        buffer["state_value"][:, t, 0] = value
         nxt = buffer["next"]
         nxt["observation"][:, t] = next_obs
         nxt["reward"][:, t, 0] = learn_reward

@@ -12,6 +12,8 @@ from typing import Any
 ACTION_MODES = ("hybrid", "absolute", "residual", "kinematic")  # env.actions.mode (src/rl/actions.py)
 CURRICULUM_TYPES = ("none", "virtual_controller", "maniptrans")  # method.curriculum.type (src/rl/curriculum.py)
 BEST_BY = ("task", "eval")  # rl.best_by: what picks best.pt (src/app/training.py)
+CAPTURE = ("auto", "on", "off")  # rl.capture: the rollout as a CUDA graph (src/rl/graphed.py)
+ADVANTAGE_NORMS = ("batch", "minibatch")  # rl.ppo.advantage_norm (src/rl/loss.py)
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,8 @@ class PPOConfig:
     clip_value: bool
     epochs: int | str
     minibatches: int
+    shuffle: bool  # a random permutation each mini-epoch; False: contiguous slices (rl_games)
+    advantage_norm: str  # batch | minibatch
     max_grad_norm: float
     init_log_std: float
     init_mean_scale: float
@@ -160,5 +164,6 @@ class RLSettings:
     unstable_fraction: float
     unstable_epochs: int
     best_by: str  # task | eval
+    capture: str  # auto | on | off
     profile: bool
     ppo: PPOConfig

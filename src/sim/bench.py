@@ -73,7 +73,8 @@ def profile_env(env, steps: int) -> dict[str, float]:
     for _ in range(steps):
         part("actions+controller", env._apply, a)
         part("physics", env.backend.step)
-        env.t, env.steps = env.t + 1, env.steps + 1
+        env.t += 1
+        env.steps += 1
         s = part("read state", env.read)
         unstable = part("stability check", env.backend.unstable)
         terms = part("rewards", env.reward_terms, s, a)

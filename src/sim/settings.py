@@ -75,12 +75,14 @@ class SimSettings:
 
 @dataclass(frozen=True)
 class BenchSettings:
-    """`bench`: python -m src.sim.bench."""
+    """`bench`: python -m src.sim.bench, and the training benchmark python -m src.rl.bench."""
 
     num_envs: int
     steps: int  # control steps timed
     warmup: int
     profile: bool
+    epochs: int  # src.rl.bench: training epochs timed
+    warmup_epochs: int  # src.rl.bench: epochs trained before those
 
 
 @dataclass(frozen=True)

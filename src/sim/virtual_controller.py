@@ -111,7 +111,9 @@ class PDController:
         self.set_gains(self.gains)
 
     def set_gains(self, gains: Gains) -> None:
-        self.gains = gains
+        """Copied into the controller's own tensors (a captured rollout reads their addresses)."""
+        for k in ("kp", "kv", "force", "strength"):
+            getattr(self.gains, k).copy_(getattr(gains, k))
         self.backend.set_dof_damping(self._qvel, self._base_damping + gains.kv)
 
     def apply(self, frame: torch.Tensor) -> torch.Tensor:

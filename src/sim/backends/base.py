@@ -11,9 +11,13 @@ the position-stage sensors of the reset worlds describe their new state.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable
+from typing import TypeVar
 
 import mujoco
 import torch
+
+T = TypeVar("T")
 
 
 class SimBackend(ABC):
@@ -71,6 +75,17 @@ class SimBackend(ABC):
     @abstractmethod
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
         """Restore what `state_dict` returned, in place (the views stay valid)."""
+
+    def buffer_use(self) -> dict[str, float] | None:
+        """Contacts and constraint rows in use against fixed per-world buffers (None: no such buffers).
+        Reads back to the host: for benchmarks, not for the training loop."""
+        return None
+
+    capturable: bool = False  # `capture` records this backend's work into a CUDA graph
+
+    def capture(self, fn: Callable[[], T], warmup: Callable[[], object] | None = None) -> tuple[Callable[[], None], T]:
+        """Record `fn()` (torch work and this backend's steps and resets) as one CUDA graph: (replay, result)."""
+        raise NotImplementedError(f"{type(self).__name__} cannot record a CUDA graph")
 
     @property
     def nq(self) -> int:

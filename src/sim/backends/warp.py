@@ -12,7 +12,9 @@ from __future__ import annotations
 import logging
 import os
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from typing import TypeVar
 
 import mujoco
 import numpy as np
@@ -33,6 +35,8 @@ from src.sim.backends.warp_compile import (  # noqa: E402
     resolve_workers,
 )
 
+T = TypeVar("T")
+SENSOR_OFF = int(mjw.DisableBit.SENSOR)
 FORMATS = ("cubin", "ptx")  # what `prebuild` writes for a CUDA card
 
 # overflows after which a world's physics is wrong (contacts or constraint rows were dropped)
@@ -54,6 +58,8 @@ def default_njmax(model: mujoco.MjModel, nconmax: int) -> int:
 
 
 class WarpBackend(SimBackend):
+    _sense_every_substep = False
+
     def __init__(
         self,
         model: mujoco.MjModel,
@@ -65,7 +71,10 @@ class WarpBackend(SimBackend):
         graph: bool | None = None,
         compile_workers: int | str = "auto",
         qpos_init: np.ndarray | None = None,
+        sense_every_substep: bool = False,
     ):
+        """`sense_every_substep`: compute the sensors in every substep, not only the last (for tests)."""
+        self._sense_every_substep = sense_every_substep
         njmax = njmax or default_njmax(model, nconmax)
         fns = self.setup(model, num_worlds, substeps, device, nconmax, njmax)
         workers = resolve_workers(compile_workers, self._wdev)
@@ -94,6 +103,9 @@ class WarpBackend(SimBackend):
         self._friction0 = self._friction[0, :, 0].clone()  # (ngeom,)
         self._damping = t(self.m.dof_damping).view(num_worlds, model.nv)
         self._use_graph = self._wdev.is_cuda if graph is None else graph
+        self.capturable = self._use_graph and self._wdev.is_cuda
+        self._inline = False  # True while an enclosing capture records the bodies (`capture`)
+        self._captures: list = []
         self._step_graph = self._capture(self._step_body)
         self._sense_graph = self._capture(self._sense_body)
         self._reset_graph = self._capture(self._reset_body)
@@ -104,6 +116,7 @@ class WarpBackend(SimBackend):
         """Model and data on the device, nothing launched; returns the entry points the backend calls."""
         wp.init()
         self.model, self.num_worlds, self.substeps = model, num_worlds, substeps
+        self.nconmax, self.njmax = nconmax, njmax
         wdev = wp.get_device(device or ("cuda:0" if torch.cuda.is_available() else "cpu"))
         self.device = torch.device("cuda", wdev.ordinal) if wdev.is_cuda else torch.device("cpu")
         self._wdev = wdev
@@ -128,8 +141,16 @@ class WarpBackend(SimBackend):
         return [scoped(fn) for fn in bodies]
 
     def _step_body(self) -> None:
-        for _ in range(self.substeps):
-            mjw.step(self.m, self.d)
+        # the sensors read after a control step are those computed at the start of its last substep: the
+        # earlier substeps skip them (the same state, sensors and results, less work)
+        flags = int(self.m.opt.disableflags)
+        try:
+            for i in range(self.substeps):
+                last = i == self.substeps - 1
+                self.m.opt.disableflags = flags if last or self._sense_every_substep else flags | SENSOR_OFF
+                mjw.step(self.m, self.d)
+        finally:
+            self.m.opt.disableflags = flags
 
     def _sense_body(self) -> None:
         mjw.kinematics(self.m, self.d)
@@ -149,10 +170,41 @@ class WarpBackend(SimBackend):
 
     def _launch(self, graph, fn) -> None:
         with wp.ScopedDevice(self._wdev):
-            if graph is not None:
+            if graph is not None and not self._inline:
                 wp.capture_launch(graph)
-            else:
+            else:  # inside an enclosing capture (`capture`) the kernels are recorded there
                 fn()
+
+    def capture(self, fn: Callable[[], T], warmup: Callable[[], object] | None = None) -> tuple[Callable[[], None], T]:
+        """Record `fn()`, its torch work and this backend's steps and resets alike, as one CUDA graph.
+        `warmup()` runs eagerly on the capture's stream first (libraries such as cuBLAS set up per stream).
+
+        Returns (replay, fn's result): the result's tensors are the graph's own, rewritten by every replay.
+        Only in-place writes reach the next replay (rebinding a tensor after capture is not seen), and
+        `fn` must not read values back to the host. A Warp graph cannot be launched inside another
+        capture, so the substeps, resets and sensor updates are recorded kernel by kernel, on the capture's
+        stream, which Warp is told of (external capture).
+        """
+        if not self._wdev.is_cuda:
+            raise RuntimeError("WarpBackend.capture needs a CUDA device")
+        graph, stream = torch.cuda.CUDAGraph(), torch.cuda.Stream(self.device)
+        stream.wait_stream(torch.cuda.current_stream(self.device))
+        ws = wp.stream_from_torch(stream)
+        with wp.ScopedDevice(self._wdev), wp.ScopedStream(ws, sync_enter=False, sync_exit=False):
+            if warmup is not None:
+                with torch.cuda.stream(stream):
+                    warmup()
+                stream.synchronize()
+            with torch.cuda.graph(graph, stream=stream, capture_error_mode="thread_local"):
+                with wp.ScopedCapture(stream=ws, external=True, capture_mode=wp.CaptureMode.THREAD_LOCAL) as cap:
+                    self._inline = True
+                    try:
+                        out = fn()
+                    finally:
+                        self._inline = False
+        torch.cuda.current_stream(self.device).wait_stream(stream)
+        self._captures.append((graph, cap))  # Warp's record of the capture holds memory the graph uses
+        return graph.replay, out
 
     def step(self) -> None:
         self._launch(self._step_graph, self._step_body)
@@ -193,6 +245,21 @@ class WarpBackend(SimBackend):
     def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
         for k in self.STATE_FIELDS:
             wp.to_torch(getattr(self.d, k)).copy_(state[k])
+
+    def buffer_use(self) -> dict[str, float]:
+        """Contacts (mean and largest per world; the pool of nworld x nconmax is shared) and constraint rows
+        (largest per world) in use now, against nconmax and njmax."""
+        n = min(int(self.d.nacon.numpy()[0]), self.num_worlds * self.nconmax)
+        worlds = wp.to_torch(self.d.contact.worldid)[:n].long()
+        per_world = torch.bincount(worlds, minlength=self.num_worlds)
+        rows = wp.to_torch(self.d.nefc)
+        return {
+            "contacts_mean": n / self.num_worlds,
+            "contacts_max": float(per_world.max()),
+            "nconmax": float(self.nconmax),
+            "rows_max": float(rows.max()),
+            "njmax": float(self.njmax),
+        }
 
     def unstable(self) -> torch.Tensor:
         bad = ~(torch.isfinite(self.qpos).all(1) & torch.isfinite(self.qvel).all(1))

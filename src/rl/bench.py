@@ -1,0 +1,170 @@
+"""Entry `python -m src.rl.bench [key=value ...]`: training throughput, measured on the training code path.
+
+It trains `bench.warmup_epochs + bench.epochs` real epochs of the composed run (any hand, clip, method and
+`rl.*`: the rollout, the PPO update, the curriculum, logging and checkpoints, as `python -m src.rl.train`
+runs them) in a scratch directory that it removes afterwards, and times the last `bench.epochs` end to end.
+Then, in the same process and on the state the training left, it times the physics alone (the backend's
+substeps of `horizon` control steps) and the policy alone (its `horizon` forward passes and samples,
+replayed from a CUDA graph where the rollout is one). The split of an epoch:
+    physics       the physics-only time of its control steps
+    env           the rest of the collection: actions, controller, rewards, terminations, resets, observations
+    policy        the policy's forward passes and samples
+    update        the PPO update (GAE, the mini-epochs, the statistics)
+    bookkeeping   the rest: episode statistics, the curriculum, logging, checkpoints, evaluations
+The last line: `samples_per_s=<end to end> physics_per_s=<physics only, samples/s> ratio=<their ratio>
+split_ms=physics:..,env:..,policy:..,update:..,bookkeeping:.. contacts=<mean>/<max>/<nconmax>
+rows=<max>/<njmax> epochs=<n> num_envs=<n> horizon=<n> capture=<on|off> card=<name> rev=<git revision>`.
+"""
+
+from __future__ import annotations
+
+import csv
+import logging
+import os
+import shutil
+import subprocess
+import time
+from pathlib import Path
+
+import torch
+from omegaconf import DictConfig
+
+from src.app.store import Store
+from src.app.training import Trainer, prepare_run_dir
+from src.entry import stage_main
+from src.errors import StageError
+from src.rl.graphed import CapturedRollout
+from src.sim.timing import sync
+
+log = logging.getLogger("bench")
+
+
+def device_name(device: torch.device) -> str:
+    if device.type == "cuda":
+        return torch.cuda.get_device_name(device).replace(" ", "_")
+    return f"cpu-{torch.get_num_threads()}threads"
+
+
+def revision() -> str:
+    """The git revision of the code (with -dirty for uncommitted changes), or 'unknown' outside a checkout."""
+    try:
+        out = subprocess.run(
+            ["git", "describe", "--always", "--dirty", "--abbrev=10"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return out.stdout.strip() if out.returncode == 0 and out.stdout.strip() else "unknown"
+
+
+def time_physics(trainer: Trainer, epochs: int) -> tuple[float, dict[str, float]]:
+    """Seconds of physics per epoch (the backend's substeps alone), and the buffers' use seen meanwhile."""
+    env, horizon = trainer.env, trainer.rl.horizon
+    b = env.backend
+    use: dict[str, float] = {}
+    for _ in range(horizon):  # warm
+        b.step()
+    sync(env.device)
+    total = 0.0
+    for _ in range(epochs):
+        t0 = time.perf_counter()
+        for _ in range(horizon):
+            b.step()
+        sync(env.device)
+        total += time.perf_counter() - t0
+        for k, v in (b.buffer_use() or {}).items():  # untimed: reads back to the host
+            use[k] = max(use.get(k, 0.0), v)
+    return total / epochs, use
+
+
+def time_policy(trainer: Trainer, epochs: int, captured: bool) -> float:
+    """Seconds per epoch of the policy's `horizon` forward passes and samples, as the rollout runs them."""
+    env, horizon, act = trainer.env, trainer.rl.horizon, trainer.ppo.explore
+    obs = env.observe()
+
+    def passes() -> None:
+        for _ in range(horizon):
+            act(obs)
+
+    run = passes
+    if captured:
+        graph, stream = torch.cuda.CUDAGraph(), torch.cuda.Stream(env.device)
+        stream.wait_stream(torch.cuda.current_stream(env.device))
+        with torch.cuda.stream(stream):
+            trainer.ppo.act(obs, deterministic=True)
+        stream.synchronize()
+        with torch.cuda.graph(graph, stream=stream):
+            passes()
+        run = graph.replay
+    run()
+    sync(env.device)
+    t0 = time.perf_counter()
+    for _ in range(epochs):
+        run()
+    sync(env.device)
+    return (time.perf_counter() - t0) / epochs
+
+
+def read_rows(path: Path) -> list[dict[str, float]]:
+    with path.open(newline="") as f:
+        return [{k: float(v) for k, v in row.items() if v not in ("", None)} for row in csv.DictReader(f)]
+
+
+def measure(cfg: DictConfig, run_dir: Path) -> str:
+    b = cfg.bench
+    warm, epochs = int(b.warmup_epochs), int(b.epochs)
+    if epochs < 1 or warm < 1:
+        raise StageError(f"bench.epochs={epochs}, bench.warmup_epochs={warm}: both must be at least 1")
+    if not cfg.method.learn:
+        raise StageError(f"method={cfg.method.name} does not learn: the training benchmark needs a method that trains")
+    store = Store(cfg)
+    prepare_run_dir(cfg, run_dir)
+    trainer = Trainer(store, run_dir)
+    trainer.max_epochs = warm + epochs  # the curriculum keeps the configured rl.max_epochs' counts
+    trainer.run()
+    rows = read_rows(run_dir / "log.csv")[warm - 1 :]  # the row before the timed epochs, then those
+    env, horizon = trainer.env, trainer.rl.horizon
+    samples = env.num_envs * horizon
+    wall = rows[-1]["wall_s"] - rows[0]["wall_s"]  # every part of the timed epochs, evaluations included
+    timed = rows[1:]
+    mean = lambda key: sum(r.get(key, 0.0) for r in timed) / len(timed)  # noqa: E731
+    e2e = samples * epochs / wall
+    physics, use = time_physics(trainer, epochs)
+    captured = isinstance(trainer.collector, CapturedRollout) and not trainer.collector.eager
+    policy = time_policy(trainer, epochs, captured)
+    collect, update = mean("time_collect_s"), mean("time_update_s")
+    split = {
+        "physics": physics,
+        "env": max(0.0, collect - physics - policy),
+        "policy": policy,
+        "update": update,
+        "bookkeeping": max(0.0, wall / epochs - collect - update),
+    }
+    parts = ",".join(f"{k}:{1e3 * v:.1f}" for k, v in split.items())
+    contacts = (
+        f"{use['contacts_mean']:.1f}/{use['contacts_max']:.0f}/{use['nconmax']:.0f}"
+        f" rows={use['rows_max']:.0f}/{use['njmax']:.0f}"
+        if use
+        else "-/-/- rows=-/-"
+    )
+    return (
+        f"samples_per_s={e2e:.0f} physics_per_s={samples / physics:.0f} ratio={e2e * physics / samples:.3f} "
+        f"split_ms={parts} contacts={contacts} epochs={epochs} num_envs={env.num_envs} horizon={horizon} "
+        f"capture={'on' if captured else 'off'} card={device_name(env.device)} rev={revision()}"
+    )
+
+
+@stage_main("rl.bench", "training throughput on the training code path, with the split of an epoch")
+def main(cfg: DictConfig) -> str:
+    run_dir = Path(cfg.paths.outputs) / "bench" / f"train-{os.getpid()}"
+    try:
+        return measure(cfg, run_dir)
+    finally:
+        shutil.rmtree(run_dir, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
