@@ -175,3 +175,22 @@ def test_squeeze_probe_lifts_the_box_only_when_the_wrists_squeeze(outputs):
     lift = [float(line.split("lift=")[1].split()[0]) for line in lines]
     assert lift[0] < 0.01 and auc[0] < 0.5
     assert lift[1] > 0.08 and auc[1] > 0.8
+
+
+@pytest.mark.slow
+def test_training_benchmark_prints_its_line_and_leaves_no_run(outputs):
+    """python -m src.rl.bench on the CPU: real epochs of the training loop, then the physics and policy
+    alone; one line with the rates, their ratio, the split of an epoch, the card and the revision."""
+    args = ("rl=smoke", "bench.epochs=2", "bench.warmup_epochs=1", f"paths.outputs={outputs}")
+    r = run_module("src.rl.bench", *args)
+    assert r.returncode == 0, r.stderr[-3000:]
+    fields = dict(kv.split("=", 1) for kv in last_line(r.stdout).split())
+    e2e, physics, ratio = (float(fields[k]) for k in ("samples_per_s", "physics_per_s", "ratio"))
+    assert 0 < e2e < physics and ratio == pytest.approx(e2e / physics, rel=0.01)
+    split = dict(p.split(":") for p in fields["split_ms"].split(","))
+    assert list(split) == ["physics", "env", "policy", "update", "bookkeeping"] and float(split["physics"]) > 0
+    assert (fields["epochs"], fields["num_envs"], fields["horizon"], fields["capture"]) == ("2", "4", "8", "off")
+    assert fields["card"].startswith("cpu") and fields["rev"] != "" and fields["contacts"] == "-/-/-"
+    assert "rl.capture=on" not in r.stderr and not list((outputs / "bench").glob("*"))  # the scratch run is gone
+    bad = run_module("src.rl.bench", *args, "rl.capture=on")
+    assert bad.returncode == 2 and "rl.capture=on: the rollout cannot be recorded as a CUDA graph" in bad.stderr

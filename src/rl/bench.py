@@ -13,7 +13,10 @@ replayed from a CUDA graph where the rollout is one). The split of an epoch:
     bookkeeping   the rest: episode statistics, the curriculum, logging, checkpoints, evaluations
 The last line: `samples_per_s=<end to end> physics_per_s=<physics only, samples/s> ratio=<their ratio>
 split_ms=physics:..,env:..,policy:..,update:..,bookkeeping:.. contacts=<mean>/<max>/<nconmax>
-rows=<max>/<njmax> epochs=<n> num_envs=<n> horizon=<n> capture=<on|off> card=<name> rev=<git revision>`.
+rows=<max>/<njmax> epochs=<n> num_envs=<n> horizon=<n> capture=<on|off> rollout_syncs=<none | the first call
+that waited for the GPU in one more epoch's collection under torch's sync debug mode>
+graph_vs_eager=<the largest difference between an epoch replayed from the graph and stepped eagerly from the
+same state> card=<name> rev=<git revision>`.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from src.app.training import Trainer, prepare_run_dir
 from src.entry import stage_main
 from src.errors import StageError
 from src.rl.graphed import CapturedRollout
+from src.rl.rollout import collect
 from src.sim.timing import sync
 
 log = logging.getLogger("bench")
@@ -108,6 +112,43 @@ def time_policy(trainer: Trainer, epochs: int, captured: bool) -> float:
     return (time.perf_counter() - t0) / epochs
 
 
+def rollout_syncs(trainer: Trainer) -> str:
+    """One more epoch's collection under torch's sync debug mode: 'none' when it never waits for the GPU,
+    else the first waiting call's message ('-' on the CPU)."""
+    env = trainer.env
+    if env.device.type != "cuda":
+        return "-"
+    obs = trainer.obs.clone()
+    torch.cuda.synchronize(env.device)
+    torch.cuda.set_sync_debug_mode("error")
+    try:
+        trainer.collector(obs)
+        torch.cuda.set_sync_debug_mode("default")
+    except RuntimeError as e:
+        torch.cuda.set_sync_debug_mode("default")
+        return str(e).splitlines()[0].replace(" ", "_")[:80]
+    return "none"
+
+
+def capture_agreement(trainer: Trainer) -> str:
+    """The largest difference between one epoch replayed from the graph and the same epoch stepped eagerly
+    from the same state and random numbers, over the buffer's observations, actions, rewards and values
+    ('-' without a captured rollout)."""
+    collector = trainer.collector
+    if not isinstance(collector, CapturedRollout) or collector.eager:
+        return "-"
+    env, buffer = trainer.env, collector.buffer
+    obs, state, rng = trainer.obs.clone(), env.state_dict(), torch.cuda.get_rng_state(env.device)
+    keys = ("observation", "action", "state_value", ("next", "reward"), ("next", "done"))
+    collector(obs)
+    replayed = {k: buffer[k].clone() for k in keys}
+    env.load_state_dict(state)
+    torch.cuda.set_rng_state(rng, env.device)
+    collect(env, collector.policy, buffer, obs, collector.reward_fn)
+    diff = max((buffer[k].float() - replayed[k].float()).abs().max().item() for k in keys)
+    return f"{diff:.1e}"
+
+
 def read_rows(path: Path) -> list[dict[str, float]]:
     with path.open(newline="") as f:
         return [{k: float(v) for k, v in row.items() if v not in ("", None)} for row in csv.DictReader(f)]
@@ -132,6 +173,8 @@ def measure(cfg: DictConfig, run_dir: Path) -> str:
     timed = rows[1:]
     mean = lambda key: sum(r.get(key, 0.0) for r in timed) / len(timed)  # noqa: E731
     e2e = samples * epochs / wall
+    syncs = rollout_syncs(trainer)
+    agreement = capture_agreement(trainer)
     physics, use = time_physics(trainer, epochs)
     captured = isinstance(trainer.collector, CapturedRollout) and not trainer.collector.eager
     policy = time_policy(trainer, epochs, captured)
@@ -153,7 +196,8 @@ def measure(cfg: DictConfig, run_dir: Path) -> str:
     return (
         f"samples_per_s={e2e:.0f} physics_per_s={samples / physics:.0f} ratio={e2e * physics / samples:.3f} "
         f"split_ms={parts} contacts={contacts} epochs={epochs} num_envs={env.num_envs} horizon={horizon} "
-        f"capture={'on' if captured else 'off'} card={device_name(env.device)} rev={revision()}"
+        f"capture={'on' if captured else 'off'} rollout_syncs={syncs} graph_vs_eager={agreement} "
+        f"card={device_name(env.device)} rev={revision()}"
     )
 
 
