@@ -93,6 +93,12 @@ class Denormalize(nn.Module):
         return v * self.stats.std() + self.stats.mean if self.enabled else v
 
 
+def sample_normal(loc: torch.Tensor, scale: torch.Tensor) -> torch.Tensor:
+    """What torch.normal(loc, scale) draws (standard normals, times scale, plus loc), without its check that
+    every std is >= 0, which reads a value back to the host."""
+    return torch.randn_like(loc).mul_(scale).add_(loc)
+
+
 @dataclass
 class Networks:
     actor: ProbabilisticActor
@@ -180,7 +186,7 @@ class PPO:
         loc, scale = self._loc_scale(obs)
         if deterministic:
             return loc, torch.zeros(obs.shape[0], device=obs.device)
-        a = torch.normal(loc, scale)
+        a = sample_normal(loc, scale)
         return a, normal_log_prob(a, loc, scale)
 
     @torch.no_grad()
@@ -193,7 +199,7 @@ class PPO:
         distribution's argument checks read values back to the host (several waits a step, and none are
         allowed in a captured rollout)."""
         loc, scale, v = self.nets.heads(obs)
-        a = torch.normal(loc, scale)
+        a = sample_normal(loc, scale)
         return a, normal_log_prob(a, loc, scale), self.nets.denormalize(v).squeeze(-1)
 
     @torch.no_grad()
