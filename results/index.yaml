@@ -22,14 +22,36 @@ solve_marks: [2, 4]
 solve_bar: 0.8
 
 headline:              # README's table: throughput on this card and the comparison's cells of this hand
-  bench: throughput
-  card: NVIDIA H200
-  worlds: 16384
-  bench_clip: lidbox-0-300
+  bench: training-throughput
+  card: NVIDIA H100 80GB HBM3
+  worlds: 4096
+  bench_clip: lidbox-0-100
   grid: reference-seeds
   hand: allegro
 
 folders:
+  h100-2026-12-25-train-bench:
+    card: NVIDIA H100 80GB HBM3
+    date: '2026-12-25'
+    git: 4cf31c0
+    recipe: reference
+    command:
+    - bash ops/device/rlbench.sh   # STEPS="captured share" EPOCHS=50 SHARE=4 SHARE_EPOCHS=10, then STEPS="eager main" (see the note)
+    - python -m src.rl.bench hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.capture=on bench.epochs=50
+    - python -m src.rl.bench hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.capture=on bench.epochs=10 seed=<1..4>   # four at once
+    - python -m src.rl.bench hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.capture=off bench.epochs=15
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.horizon=32 rl.ppo.minibatches=4 rl.max_minutes=0.5   # at git 9c2d662
+    budget: '50 epochs after 5 of warm-up (4 sharing: 10, eager: 15, before: 24)'
+    note: >-
+      One H100 session, kernels prebuilt on a CPU. `trainbench-4096` is the default (the rollout replayed from
+      one CUDA graph) at git 4cf31c0, as are the four sharing runs; `eager` ran at aa9001c, before the rollout's
+      sample stopped calling torch.normal (whose std check waits for the GPU once a step); `before` is the code
+      of git 9c2d662, the last before this work, trained at the same settings and timed by its own log
+      (time_iteration_s of epochs 6-29). The lines' `rev` field read the device copy's stale git metadata
+      (9c2d662-dirty for all); the revisions above are the code that ran. The last field `graph_vs_eager`
+      (3.1e-01) is within what MuJoCo Warp itself gives twice from one state on this card: two eager epochs
+      differed by up to 7.3 in an observation (4.6e-05 in the reward after one step), from its atomic
+      accumulations.
   bench-cpu-2026-12-20:
     card: CPU, 2 cores
     date: '2026-12-20'
@@ -630,8 +652,30 @@ folders:
       every 20.
 
 tables:
+  - id: training-throughput
+    title: Training throughput
+    kind: train_bench
+    question: >-
+      How many samples per second does training take on one card at the reference's epoch (4096 worlds x 32
+      steps, 4 minibatches, 5 mini-epochs), how close is that to the physics alone, and where does an epoch go?
+    prose: >-
+      Allegro, `ours` on the short clip's lidbox, `python -m src.rl.bench`: 50 real training epochs timed end
+      to end, then the physics alone and the policy alone on the same state. An epoch's parts: physics (the
+      physics-only time of its 32 control steps, 2 substeps each), env (the rest of the collection), policy,
+      update (GAE and 20 minibatch steps), bookkeeping; the ratio is end to end over physics-only. `before`
+      is the code before this benchmark existed, trained at the same settings; `4 sharing` are four runs at
+      once on the card. The reference's full run (655 M samples) takes 655 M / (samples/s).
+    files:
+      - h100-2026-12-25-train-bench/trainbench-4096.txt
+      - h100-2026-12-25-train-bench/trainbench-4096-eager.txt
+      - h100-2026-12-25-train-bench/trainbench-4096-before.txt
+      - h100-2026-12-25-train-bench/trainbench-4096-4-sharing-run1.txt
+      - h100-2026-12-25-train-bench/trainbench-4096-4-sharing-run2.txt
+      - h100-2026-12-25-train-bench/trainbench-4096-4-sharing-run3.txt
+      - h100-2026-12-25-train-bench/trainbench-4096-4-sharing-run4.txt
+
   - id: throughput
-    title: Throughput
+    title: Environment throughput of the former recipe
     kind: bench
     question: How many environment steps per second does one machine simulate, two Allegro hands and the long clip's box?
     prose: >-

@@ -295,3 +295,42 @@ def test_the_headline_names_which_rows_ran_which_recipe(tmp_path):
     index["folders"]["bench-a"]["recipe"] = "old"
     (res / "index.yaml").write_text(yaml.safe_dump(index, sort_keys=False))
     assert recipe_line().startswith("ADD-AUC rows: recipe `r1`; throughput: recipe `old`, allegro;")
+
+
+def test_a_training_benchmark_table_and_its_headline_row(tmp_path):
+    """`kind: train_bench` tabulates python -m src.rl.bench lines (runs sharing a card as a range and a sum,
+    the former code's line without a physics rate) and can feed the headline's throughput row."""
+    res = fabricated(tmp_path)
+    line = (
+        "[captured] rc=0 samples_per_s={e2e} physics_per_s={phys} ratio={ratio} split_ms=physics:211.0,env:88.0,"
+        "policy:6.8,update:116.9,bookkeeping:2.7 contacts=4.3/34/64 rows=142/358 epochs=50 num_envs=4096 horizon=32"
+        " capture=on card=x rev=y\n"
+    )
+    (res / "tb").mkdir()
+    (res / "tb" / "trainbench-4096.txt").write_text(line.format(e2e=308185, phys=621256, ratio=0.496))
+    for i, e2e in enumerate((70299, 70748), 1):
+        (res / "tb" / f"trainbench-4096-2-sharing-run{i}.txt").write_text(line.format(e2e=e2e, phys=130000, ratio=0.5))
+    before = (
+        "[main] epochs=29 epoch_ms=847 samples_per_s=154836 collect_ms=597 update_ms=247 num_envs=4096 horizon=32\n"
+    )
+    (res / "tb" / "trainbench-4096-before.txt").write_text(before)
+    index = yaml.safe_load((res / "index.yaml").read_text())
+    index["folders"]["tb"] = index["folders"]["bench-a"] | {"card": "NVIDIA H100 80GB HBM3", "budget": "50 epochs"}
+    files = sorted(f"tb/{p.name}" for p in (res / "tb").glob("*.txt"))
+    index["tables"].append({"id": "train", "title": "T", "kind": "train_bench", "question": "q?", "prose": "p."})
+    index["tables"][-1]["files"] = files
+    index["headline"] |= {"bench": "train", "card": "NVIDIA H100 80GB HBM3", "worlds": 4096}
+    (res / "index.yaml").write_text(yaml.safe_dump(index, sort_keys=False))
+    report.report(fabricated_cfg(tmp_path))
+    lines = (tmp_path / "r.md").read_text().splitlines()
+    h100, size = (
+        "| NVIDIA H100 80GB HBM3 | 4096 worlds x 32 steps",
+        "physics 211, env 88, policy 7, update 117, bookkeeping 3",
+    )
+    assert f"{h100} | - | 621 k | 308 k | {size}; ratio 0.50 | 1 |" in lines
+    assert f"{h100} | 2-sharing | 130 k | 70.3-70.7 k each, 141 k together | {size}; ratio 0.50 | 2 |" in lines
+    assert f"{h100} | before | - | 155 k | collect 597, update 247 | 1 |" in lines
+    top = (tmp_path / "README.md").read_text()
+    row = "| training samples/s, allegro, 4096 worlds x 32 steps | 308 k (621 k physics) | 1 | 50 epochs |"
+    assert row in top
+    assert (res / "tb" / "README.md").is_file()

@@ -190,9 +190,10 @@ def folder_readme(index: Index, f: Folder, grids: dict[str, Grid]) -> str:
         g = report_tables.runs_grid(index, t)
     else:
         files = sorted(str(p.relative_to(index.root)) for p in root.glob("bench-*.txt"))
-        if not files:
-            raise StageError(f"{root}: neither run folders nor bench-*.txt logs to tabulate")
-        g = report_tables.bench_grid(index, files)
+        trained = sorted(str(p.relative_to(index.root)) for p in root.glob("trainbench-*.txt"))
+        if not files and not trained:
+            raise StageError(f"{root}: neither run folders nor bench-*.txt or trainbench-*.txt logs to tabulate")
+        g = report_tables.bench_grid(index, files) if files else report_tables.train_bench_grid(index, trained)
     return "\n".join([*lines, *markdown(g), ""])
 
 
@@ -231,7 +232,7 @@ def headline(index: Index, grids: dict[str, Grid]) -> str:
     bench, grid = grids.get(h["bench"]), grids.get(h["grid"])
     if bench is None or grid is None:
         raise StageError(f"{index.path}: the headline needs tables '{h['bench']}' and '{h['grid']}'")
-    rows = [r for r in bench.rows if r[0] == h["card"] and r[1] == str(h["worlds"]) and r[2] == "-"]
+    rows = [r for r in bench.rows if r[0] == h["card"] and r[1].split()[0] == str(h["worlds"]) and r[2] == "-"]
     if not rows:
         raise StageError(f"{index.path}: table '{h['bench']}' has no row of {h['worlds']} worlds on {h['card']}")
     clips = sorted({r[2] for r in grid.rows})
@@ -239,7 +240,8 @@ def headline(index: Index, grids: dict[str, Grid]) -> str:
     folder = next(index.folders[p] for p in sorted(bench.folders) if index.folders[p].card == h["card"])
     lines = ["| result | " + " | ".join(clips) + " | n | budget per run | card |", "|---|" + "---|" * (len(clips) + 3)]
     speed = [f"{b[4]} ({b[3]} physics)" if c == h["bench_clip"] else "-" for c in clips]
-    label = f"environment steps/s, {hand}, {h['worlds']} worlds"
+    trained = next(t.kind for t in index.tables if t.id == h["bench"]) == "train_bench"
+    label = f"training samples/s, {hand}, {b[1]}" if trained else f"environment steps/s, {hand}, {h['worlds']} worlds"
     lines.append(f"| {label} | " + " | ".join(speed) + f" | {b[6]} | {folder.budget or '-'} | {b[0]} |")
     for m in dict.fromkeys(r[0] for r in grid.rows):
         cells = {r[2]: r for r in grid.rows if r[0] == m and r[1] == hand}

@@ -77,6 +77,58 @@ def read_bench(path: Path) -> dict:
     return {"physics": float(m.group(1)), "env": float(m.group(2)), "worlds": int(m.group(3)), "parts": parts}
 
 
+def read_train_bench(path: Path) -> dict:
+    """The last `samples_per_s=...` line of a `python -m src.rl.bench` log (or of the former code's training
+    timed by its log: samples_per_s with epoch, collect and update times, no physics-only rate)."""
+    lines = [ln for ln in path.read_text().splitlines() if "samples_per_s=" in ln]
+    if not lines:
+        raise StageError(f"{path}: no 'samples_per_s=...' line of python -m src.rl.bench")
+    f = dict(kv.split("=", 1) for kv in lines[-1].split() if "=" in kv)
+    out = {"e2e": float(f["samples_per_s"]), "worlds": int(f.get("num_envs", 4096)), "horizon": f.get("horizon")}
+    if "physics_per_s" in f:
+        out["physics"], out["ratio"] = float(f["physics_per_s"]), float(f["ratio"])
+        out["split"] = [(k, float(v)) for k, v in (p.split(":") for p in f["split_ms"].split(","))]
+    else:
+        out["split"] = [(k, float(f[f"{k}_ms"])) for k in ("collect", "update") if f"{k}_ms" in f]
+    return out
+
+
+def train_bench_grid(index: Index, files: list[str]) -> Grid:
+    """One row per (folder, worlds, variant) of training-benchmark logs, laid out as `bench_grid`'s (the
+    headline reads either); several logs of a row (runs sharing a card) give a range and a sum."""
+    groups: dict[tuple, list[dict]] = defaultdict(list)
+    for rel in sorted(files):
+        b = read_train_bench(index.root / rel)
+        stem = Path(rel).stem.removeprefix("trainbench-")
+        variant = re.sub(r"-?run\d+$", "", stem.replace(str(b["worlds"]), "", 1)).strip("-")
+        groups[(index.folder_of(rel).path, b["worlds"], variant)].append(b)
+    head = ["card", "worlds", "variant", "physics-only samples/s", "samples/s end to end", "an epoch (ms)", "n"]
+    g = Grid(head, [])
+    for (folder, worlds, variant), runs in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2] != "")):
+        f = index.folders[folder]
+        e2e = rate_range([b["e2e"] for b in runs])
+        if len(runs) > 1:
+            e2e += f" each, {rate(sum(b['e2e'] for b in runs))} together"
+        physics = [b["physics"] for b in runs if "physics" in b]
+        parts: dict[str, list[float]] = defaultdict(list)
+        for b in runs:
+            for name, ms in b["split"]:
+                parts[name].append(ms)
+        split = ", ".join(f"{name} {statistics.mean(v):.0f}" for name, v in parts.items())
+        if all("ratio" in b for b in runs):
+            split += f"; ratio {statistics.mean(b['ratio'] for b in runs):.2f}"
+        label = f"{worlds} worlds x {runs[0]['horizon']} steps" if runs[0]["horizon"] else str(worlds)
+        g.rows.append(
+            [f.card, label, variant or "-", rate_range(physics) if physics else "-", e2e, split, str(len(runs))]
+        )
+        g.cards.add(f.card)
+        g.budgets.add(f.budget or "see the command")
+        g.folders.add(folder)
+    counts = sorted({int(r[-1]) for r in g.rows})
+    g.n = " or ".join(map(str, counts)) + " benchmark runs per row"
+    return g
+
+
 def bench_grid(index: Index, files: list[str]) -> Grid:
     """One row per (folder, worlds, variant) of benchmark logs; several logs of a row give a range."""
     groups: dict[tuple, list[dict]] = defaultdict(list)
@@ -332,6 +384,8 @@ def grid_grid(index: Index, table: Table) -> Grid:
 def build(index: Index, table: Table) -> Grid:
     if table.kind == "bench":
         return bench_grid(index, table.files)
+    if table.kind == "train_bench":
+        return train_bench_grid(index, table.files)
     if table.kind == "runs":
         return runs_grid(index, table)
     return grid_grid(index, table)
