@@ -93,19 +93,39 @@ def read_train_bench(path: Path) -> dict:
     return out
 
 
+def group_logs(index: Index, files: list[str], read, prefix: str) -> dict[tuple, list[dict]]:
+    """Benchmark logs by (folder, worlds, variant): the variant is the file name less `prefix`, the worlds
+    and a -runN suffix (bench-16384-early_task_0-run2.txt: 16384 worlds, variant early_task_0)."""
+    groups: dict[tuple, list[dict]] = defaultdict(list)
+    for rel in sorted(files):
+        b = read(index.root / rel)
+        stem = Path(rel).stem.removeprefix(prefix)
+        variant = re.sub(r"-?run\d+$", "", stem.replace(str(b["worlds"]), "", 1)).strip("-")
+        groups[(index.folder_of(rel).path, b["worlds"], variant)].append(b)
+    return groups
+
+
+def add_bench_row(g: Grid, index: Index, folder: str, row: list[str]) -> None:
+    f = index.folders[folder]
+    g.rows.append([f.card, *row])
+    g.cards.add(f.card)
+    g.budgets.add(f.budget or "see the command")
+    g.folders.add(folder)
+
+
+def count_runs(g: Grid) -> Grid:
+    counts = sorted({int(r[-1]) for r in g.rows})
+    g.n = " or ".join(map(str, counts)) + " benchmark runs per row"
+    return g
+
+
 def train_bench_grid(index: Index, files: list[str]) -> Grid:
     """One row per (folder, worlds, variant) of training-benchmark logs, laid out as `bench_grid`'s (the
     headline reads either); several logs of a row (runs sharing a card) give a range and a sum."""
-    groups: dict[tuple, list[dict]] = defaultdict(list)
-    for rel in sorted(files):
-        b = read_train_bench(index.root / rel)
-        stem = Path(rel).stem.removeprefix("trainbench-")
-        variant = re.sub(r"-?run\d+$", "", stem.replace(str(b["worlds"]), "", 1)).strip("-")
-        groups[(index.folder_of(rel).path, b["worlds"], variant)].append(b)
+    groups = group_logs(index, files, read_train_bench, "trainbench-")
     head = ["card", "worlds", "variant", "physics-only samples/s", "samples/s end to end", "an epoch (ms)", "n"]
     g = Grid(head, [])
     for (folder, worlds, variant), runs in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2] != "")):
-        f = index.folders[folder]
         e2e = rate_range([b["e2e"] for b in runs])
         if len(runs) > 1:
             e2e += f" each, {rate(sum(b['e2e'] for b in runs))} together"
@@ -118,45 +138,26 @@ def train_bench_grid(index: Index, files: list[str]) -> Grid:
         if all("ratio" in b for b in runs):
             split += f"; ratio {statistics.mean(b['ratio'] for b in runs):.2f}"
         label = f"{worlds} worlds x {runs[0]['horizon']} steps" if runs[0]["horizon"] else str(worlds)
-        g.rows.append(
-            [f.card, label, variant or "-", rate_range(physics) if physics else "-", e2e, split, str(len(runs))]
-        )
-        g.cards.add(f.card)
-        g.budgets.add(f.budget or "see the command")
-        g.folders.add(folder)
-    counts = sorted({int(r[-1]) for r in g.rows})
-    g.n = " or ".join(map(str, counts)) + " benchmark runs per row"
-    return g
+        physics_text = rate_range(physics) if physics else "-"
+        add_bench_row(g, index, folder, [label, variant or "-", physics_text, e2e, split, str(len(runs))])
+    return count_runs(g)
 
 
 def bench_grid(index: Index, files: list[str]) -> Grid:
     """One row per (folder, worlds, variant) of benchmark logs; several logs of a row give a range."""
-    groups: dict[tuple, list[dict]] = defaultdict(list)
-    for rel in sorted(files):
-        b = read_bench(index.root / rel)
-        stem = Path(rel).stem.removeprefix("bench-")
-        variant = re.sub(r"-?run\d+$", "", stem.replace(str(b["worlds"]), "", 1)).strip("-")
-        groups[(index.folder_of(rel).path, b["worlds"], variant)].append(b)
+    groups = group_logs(index, files, read_bench, "bench-")
     head = ["card", "worlds", "variant", "physics world-steps/s", "environment steps/s", "where a step goes", "n"]
     g = Grid(head, [])
     for (folder, worlds, variant), runs in sorted(groups.items()):
-        f = index.folders[folder]
         share: dict[str, list[float]] = defaultdict(list)
         for b in runs:
             for name, pct in b["parts"]:
                 share[name].append(pct)
         top = sorted(share.items(), key=lambda kv: (-statistics.mean(kv[1]), kv[0]))[:3]
         where = ", ".join(f"{name} {statistics.mean(v):.0f} %" for name, v in top) or "not profiled"
-        env = rate_range([b["env"] for b in runs])
-        g.rows.append(
-            [f.card, str(worlds), variant or "-", rate_range([b["physics"] for b in runs]), env, where, str(len(runs))]
-        )
-        g.cards.add(f.card)
-        g.budgets.add(f.budget or "see the command")
-        g.folders.add(folder)
-    counts = sorted({int(r[-1]) for r in g.rows})
-    g.n = " or ".join(map(str, counts)) + " benchmark runs per row"
-    return g
+        physics, env = (rate_range([b[k] for b in runs]) for k in ("physics", "env"))
+        add_bench_row(g, index, folder, [str(worlds), variant or "-", physics, env, where, str(len(runs))])
+    return count_runs(g)
 
 
 @functools.cache
