@@ -76,6 +76,8 @@ RULES: tuple[tuple[str, str], ...] = (
     ("data.surface_points", "positive int"),
     ("bench.num_envs", "positive int"),
     ("bench.steps", "positive int"),
+    ("bench.epochs", "positive int"),
+    ("bench.warmup_epochs", "positive int"),
     ("contact.max_points", "positive int"),
 )
 

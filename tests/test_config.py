@@ -180,6 +180,20 @@ def test_a_run_saved_before_the_env_group_reads_as_today(compose, tmp_path):
     assert section(upgrade_run_config(OmegaConf.load(reference)), "env").virtual_controller.kind == "pd"
 
 
+def test_a_run_saved_before_the_minibatch_settings_reads_as_it_trained():
+    """Runs from before rl.ppo.shuffle and rl.ppo.advantage_norm trained on shuffled minibatches with the
+    advantages normalised per minibatch (TorchRL's loss): their configs read so, and type as today's."""
+    from omegaconf import OmegaConf
+
+    from src.app.config import section, upgrade_run_config
+
+    run = ROOT / "results" / "h200-2026-12-24-reference-5"
+    saved = OmegaConf.load(next(run.glob("*/config.yaml")))
+    assert "shuffle" not in saved.rl.ppo
+    ppo = section(upgrade_run_config(saved), "rl").ppo
+    assert (ppo.shuffle, ppo.advantage_norm, ppo.minibatches) == (True, "minibatch", 2)
+
+
 def test_typed_settings_keep_values_as_given_and_refuse_null_nodes(compose):
     """Values reach the settings as the config gives them (an integer stays an integer, so provenance keys
     hash what they hashed before the settings were typed); a required node set to null is refused by name,

@@ -116,15 +116,27 @@ def validate(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
 LEGACY_METHOD_ENV_KEYS = ("actions", "rewards", "terminations", "virtual_controller")
 
 
+# what a run trained with before these were settings (2026-12-25): TorchRL's loss, an eager rollout
+LEGACY_RL = {"rl.ppo.shuffle": True, "rl.ppo.advantage_norm": "minibatch", "rl.capture": "off"}
+
+
 def upgrade_run_config(cfg: DictConfig) -> DictConfig:
-    """A run's saved config.yaml as the current layout reads it. Runs written before method presets set
-    `env.*` themselves (before 2026-12-23) kept a method's own actions, rewards, terminations and virtual
-    controller under `method`, merged into `env` when the environment was built: merge them now."""
+    """A run's saved config.yaml as the current layout reads it.
+    - Runs written before method presets set `env.*` themselves (before 2026-12-23) kept a method's own
+      actions, rewards, terminations and virtual controller under `method`, merged into `env` when the
+      environment was built: merge them now.
+    - Runs written before `rl.ppo.shuffle`, `rl.ppo.advantage_norm` and `rl.capture` (before 2026-12-25)
+      trained on shuffled minibatches with advantages normalised per minibatch, stepping eagerly: say so."""
     own = {k: cfg.method[k] for k in LEGACY_METHOD_ENV_KEYS if k in cfg.method}
-    if not own and "name" in cfg.env:
+    has_rl = OmegaConf.select(cfg, "rl.ppo") is not None
+    missing = {k: v for k, v in LEGACY_RL.items() if has_rl and OmegaConf.select(cfg, k) is None}
+    if not own and "name" in cfg.env and not missing:
         return cfg
     cfg = cfg.copy()
-    for k in own:
-        del cfg.method[k]
-    cfg.env = OmegaConf.merge({"name": "default"}, cfg.env, own)
+    if own or "name" not in cfg.env:
+        for k in own:
+            del cfg.method[k]
+        cfg.env = OmegaConf.merge({"name": "default"}, cfg.env, own)
+    for key, value in missing.items():
+        OmegaConf.update(cfg, key, value)
     return cfg

@@ -1,6 +1,7 @@
 """Training, as `python -m src.rl.train` runs it once it holds the run directory's lock.
 
-One epoch, written out: collect `horizon` steps from every world -> PPO update (TorchRL GAE + clipped loss)
+One epoch, written out: collect `horizon` steps from every world (replayed from a CUDA graph where the backend
+records one, src/rl/graphed.py) -> PPO update (GAE + clipped loss, src/rl/ppo.py)
 -> curriculum update -> log -> checkpoint -> (every `eval_every` epochs) ADD-AUC evaluation. Then the best
 checkpoint is evaluated (src/app/evaluation.py). A run resumes from its `last.pt` (same epoch, curriculum,
 optimiser, RNG and simulator state); a finished run is not trained again; SIGINT/SIGTERM stop at the end
@@ -181,45 +182,53 @@ class Trainer:
         if self.rl.profile:
             stepper, policy, reward_fn = profiled(env, policy, reward_fn, parts)
         self.collector = collect_epoch = self._rollout(stepper, policy, buffer, reward_fn)
-        while (
-            not signals.stop_requested() and self.iteration < self.max_epochs and time.perf_counter() - start < budget
-        ):
-            t0 = time.perf_counter()
-            parts.clear()
-            obs, infos = collect_epoch(obs)
-            self.obs = obs
-            sync(env.device)  # the update's and the collection's times apart (one wait an epoch)
-            t1 = time.perf_counter()
-            update = self.ppo.update(buffer, obs)
-            t2 = time.perf_counter()
-            if not all(math.isfinite(v) for v in update.values()):
-                raise StageError(f"iteration {self.iteration}: non-finite PPO losses {update}; stopping (see log.csv)")
-            self.iteration += 1
-            self.env_steps += env.num_envs * self.rl.horizon
-            row = self._bookkeeping(infos, update, settings)
-            settings = row["settings"]
-            self._check_stability(row["unstable"] + row["nonfinite"], env.num_envs * self.rl.horizon)
-            row.update(
-                iteration=self.iteration,
-                env_steps=self.env_steps,
-                wall_s=time.perf_counter() - start,
-                total_s=self.setup + time.perf_counter() - start,
-                env_steps_per_s=env.num_envs * self.rl.horizon / (t1 - t0),
-                time_collect_s=t1 - t0,
-                time_update_s=t2 - t1,
-                **{f"time_{k}_s": v for k, v in parts.items()},
-                **settings,
-            )
-            self.wall = time.perf_counter() - start
-            every = self.rl.eval_every
-            if every and self.iteration % every == 0:
-                row["add_auc"], row["add_auc_std"] = self.evaluate()
-                if self.best_by == "eval":
-                    self._consider_best(row["add_auc"])
-            row["time_iteration_s"] = time.perf_counter() - t0  # with bookkeeping, curriculum and evaluation
-            logger.log(row)
-            if self.iteration % self.rl.checkpoint_every == 0:
-                self.save("last")
+        try:
+            while (
+                not signals.stop_requested()
+                and self.iteration < self.max_epochs
+                and time.perf_counter() - start < budget
+            ):
+                t0 = time.perf_counter()
+                parts.clear()
+                obs, infos = collect_epoch(obs)
+                self.obs = obs
+                sync(env.device)  # the update's and the collection's times apart (one wait an epoch)
+                t1 = time.perf_counter()
+                update = self.ppo.update(buffer, obs)
+                t2 = time.perf_counter()
+                if not all(math.isfinite(v) for v in update.values()):
+                    raise StageError(
+                        f"iteration {self.iteration}: non-finite PPO losses {update}; stopping (see log.csv)"
+                    )
+                self.iteration += 1
+                self.env_steps += env.num_envs * self.rl.horizon
+                row = self._bookkeeping(infos, update, settings)
+                settings = row["settings"]
+                self._check_stability(row["unstable"] + row["nonfinite"], env.num_envs * self.rl.horizon)
+                row.update(
+                    iteration=self.iteration,
+                    env_steps=self.env_steps,
+                    wall_s=time.perf_counter() - start,
+                    total_s=self.setup + time.perf_counter() - start,
+                    env_steps_per_s=env.num_envs * self.rl.horizon / (t1 - t0),
+                    time_collect_s=t1 - t0,
+                    time_update_s=t2 - t1,
+                    **{f"time_{k}_s": v for k, v in parts.items()},
+                    **settings,
+                )
+                self.wall = time.perf_counter() - start
+                every = self.rl.eval_every
+                if every and self.iteration % every == 0:
+                    row["add_auc"], row["add_auc_std"] = self.evaluate()
+                    if self.best_by == "eval":
+                        self._consider_best(row["add_auc"])
+                row["time_iteration_s"] = time.perf_counter() - t0  # with bookkeeping, curriculum and evaluation
+                logger.log(row)
+                if self.iteration % self.rl.checkpoint_every == 0:
+                    self.save("last")
+        except BaseException:  # what is being written reaches the disk before the run's lock is released
+            self.saver.wait(quiet=True)
+            raise
         self.saver.wait()  # the epochs' checkpoints are on disk before the final ones
         self.finished = self.iteration >= self.max_epochs
         if not self.finished:

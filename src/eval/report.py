@@ -189,12 +189,15 @@ def folder_readme(index: Index, f: Folder, grids: dict[str, Grid]) -> str:
         t.runs = [Run(f"{f.path}/{r}", r) for r in runs]
         g = report_tables.runs_grid(index, t)
     else:
-        files = sorted(str(p.relative_to(index.root)) for p in root.glob("bench-*.txt"))
-        trained = sorted(str(p.relative_to(index.root)) for p in root.glob("trainbench-*.txt"))
-        if not files and not trained:
+        logs = {k: sorted(str(p.relative_to(index.root)) for p in root.glob(f"{k}-*.txt")) for k in BENCH_KINDS}
+        if not any(logs.values()):
             raise StageError(f"{root}: neither run folders nor bench-*.txt or trainbench-*.txt logs to tabulate")
-        g = report_tables.bench_grid(index, files) if files else report_tables.train_bench_grid(index, trained)
+        tables = [markdown(BENCH_KINDS[k](index, files)) + [""] for k, files in logs.items() if files]
+        return "\n".join([*lines, *(ln for t in tables for ln in t)])
     return "\n".join([*lines, *markdown(g), ""])
+
+
+BENCH_KINDS = {"bench": report_tables.bench_grid, "trainbench": report_tables.train_bench_grid}  # by file prefix
 
 
 def grid_readme(index: Index, table: Table, g: Grid, folder: str) -> str:

@@ -139,11 +139,14 @@ def capture_agreement(trainer: Trainer) -> str:
         return "-"
     env, buffer = trainer.env, collector.buffer
     obs, state, rng = trainer.obs.clone(), env.state_dict(), torch.cuda.get_rng_state(env.device)
+    returns = collector.reward_fn.ret.clone() if collector.reward_fn is not None else None
     keys = ("observation", "action", "state_value", ("next", "reward"), ("next", "done"))
     collector(obs)
     replayed = {k: buffer[k].clone() for k in keys}
     env.load_state_dict(state)
     torch.cuda.set_rng_state(rng, env.device)
+    if returns is not None:  # the running return that rl.ppo.normalize_return divides by
+        collector.reward_fn.ret.copy_(returns)
     collect(env, collector.policy, buffer, obs, collector.reward_fn)
     diff = max((buffer[k].float() - replayed[k].float()).abs().max().item() for k in keys)
     return f"{diff:.1e}"
@@ -166,6 +169,11 @@ def measure(cfg: DictConfig, run_dir: Path) -> str:
     trainer = Trainer(store, run_dir)
     trainer.max_epochs = warm + epochs  # the curriculum keeps the configured rl.max_epochs' counts
     trainer.run()
+    if trainer.iteration != warm + epochs:
+        raise StageError(
+            f"training stopped at epoch {trainer.iteration} of {warm + epochs} (rl.max_minutes or a signal): "
+            "nothing to time; raise rl.max_minutes"
+        )
     rows = read_rows(run_dir / "log.csv")[warm - 1 :]  # the row before the timed epochs, then those
     env, horizon = trainer.env, trainer.rl.horizon
     samples = env.num_envs * horizon

@@ -8,6 +8,8 @@ observation normaliser and action bounds for tools that only run the policy.
 
 from __future__ import annotations
 
+import copy
+import logging
 import os
 import random
 import tempfile
@@ -55,8 +57,11 @@ def to_host(payload: Any) -> Any:
     if isinstance(payload, torch.Tensor):
         t = payload.detach()
         return t.cpu() if t.device.type != "cpu" else t.clone()
-    if isinstance(payload, dict):
-        return {k: to_host(v) for k, v in payload.items()}
+    if isinstance(payload, dict):  # a shallow copy keeps the mapping's type and a state dict's _metadata
+        out = copy.copy(payload)
+        for k, v in payload.items():
+            out[k] = to_host(v)
+        return out
     if isinstance(payload, list | tuple):
         return type(payload)(to_host(v) for v in payload)
     return payload
@@ -76,10 +81,18 @@ class BackgroundSaver:
         self.wait()
         self._pending = self._pool.submit(save, path, snapshot)
 
-    def wait(self) -> None:
+    def wait(self, quiet: bool = False) -> None:
+        """Until the pending write is on disk; its error is raised (`quiet`: logged, as when another error
+        is already on its way up)."""
         pending, self._pending = self._pending, None
-        if pending is not None:
+        if pending is None:
+            return
+        try:
             pending.result()
+        except Exception as e:
+            if not quiet:
+                raise
+            logging.getLogger("train").error("a checkpoint could not be written: %s", e)
 
     def close(self) -> None:
         try:

@@ -47,6 +47,7 @@ class CapturedRollout:
         if key not in self.graphs and not self.eager:
             if len(self.graphs) >= MAX_GRAPHS:
                 self.eager = True
+                self.graphs.clear()  # their memory goes back
                 log.info("the task's conditions changed %d times: the rollout runs eagerly from here", MAX_GRAPHS)
             else:
                 self.graphs[key] = self._record(obs)

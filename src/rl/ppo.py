@@ -1,11 +1,13 @@
-"""PPO on TorchRL (its modules, GAE and clipped PPO loss), set up as the reference's rl_games trains.
+"""PPO on TorchRL's modules and GAE with a clipped PPO loss of our own (src/rl/loss.py, equal to TorchRL's
+`ClipPPOLoss` with the bounds loss), set up as the reference's rl_games trains.
 
 As rl_games' a2c_continuous with the reference's settings:
 - one ELU trunk shared by the actor and the critic (`shared`; rl_games `separate: False`), a state-independent
   learned log std starting at `init_log_std` (0: std 1);
 - rewards x `reward_scale` (0.1) before the returns; value normalisation (`normalize_value`): the critic
   learns returns normalised by their running mean and std, GAE sees its output de-normalised;
-- the clipped value loss, weighted by `critic_coef` on (V - R)^2 / 2; advantages normalised;
+- the clipped value loss, weighted by `critic_coef` on (V - R)^2 / 2; advantages normalised over the batch;
+- minibatches of num_envs x 8 taken as contiguous slices, one pass of the shared trunk each;
 - the KL-adaptive learning rate and the bounds loss on the action mean;
 - `epochs: auto` mini-epochs: max(1, int(5 num_envs / 4096)).
 Inputs are not normalised unless `normalize_obs` (a running mean and std inside the networks, so checkpoints
@@ -46,7 +48,7 @@ class RunningNorm(nn.Module):
         mean, var = x.mean(0), x.var(0, unbiased=False)
         total = self.count + n
         delta = mean - self.mean
-        # in place: TorchRL's loss holds references to these buffers, rebinding would detach them
+        # in place: the modules and a captured rollout (src/rl/graphed.py) hold these buffers' addresses
         self.var.copy_((self.var * self.count + var * n + delta**2 * self.count * n / total) / total)
         self.mean += delta * n / total
         self.count.copy_(total)
@@ -156,7 +158,7 @@ def make_networks(obs_dim: int, act_dim: int, cfg: PPOConfig) -> Networks:
 
 @dataclass
 class PPO:
-    """The learner: modules, loss, optimiser and the update; `act` serves the rollout."""
+    """The learner: modules, loss, optimiser and the update; `explore` serves the rollout, `act` evaluations."""
 
     obs_dim: int
     act_dim: int
