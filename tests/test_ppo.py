@@ -83,7 +83,7 @@ def test_reference_settings(reference):
     assert (reference.init_log_std, reference.reward_scale, reference.minibatches, reference.critic_coef) == (
         0.0,
         0.1,
-        2,  # the CPU preset's horizon 16: minibatches of num_envs x 8, as on the GPU
+        4,  # minibatches of num_envs x 8 at horizon 32, on any machine
         4.0,
     )
     assert (reference.shuffle, reference.advantage_norm) == (False, "batch")

@@ -2,7 +2,7 @@
 # the machine: ${if_cuda:<gpu>,<cpu>} resolves to the first value when CUDA is visible.
 name: default
 num_envs: ${if_cuda:4096,32}   # worlds (reference example: 4096; the paper's runs: 12,000)
-horizon: ${if_cuda:32,16}      # steps per world per epoch (reference: 32, rl_games' horizon_length; its script's
+horizon: 32                    # steps per world per epoch (reference: 32, rl_games' horizon_length; its script's
                                # --horizon 16 sets a key that rl_games never reads)
 max_epochs: ${if_cuda:5000,600}  # the budget, in epochs (one rollout + one PPO update each; reference: 5000)
 max_minutes: ${if_cuda:600,15}   # a wall-clock safety net only: training stops there even before max_epochs
@@ -30,7 +30,7 @@ ppo:
   critic_coef: 4.0           # weight of (V - R)^2 / 2, rl_games' convention
   clip_value: true
   epochs: auto               # mini-epochs per update; auto: max(1, int(5 num_envs / 4096)) (reference)
-  minibatches: ${if_cuda:4,2}  # minibatch = num_envs x horizon / this (reference: num_envs x 8, i.e. 4 at horizon 32)
+  minibatches: 4             # minibatch = num_envs x horizon / this (reference: num_envs x 8, i.e. 4 at horizon 32)
   shuffle: false             # false: minibatches are contiguous slices of the batch, as rl_games takes them;
                              # true: a new random permutation each mini-epoch (the former default)
   advantage_norm: batch      # batch: advantages normalised once over the whole batch (rl_games); minibatch: per
