@@ -38,15 +38,9 @@ from src.entry import stage_main
 from src.errors import StageError
 from src.rl.graphed import CapturedRollout
 from src.rl.rollout import collect
-from src.sim.timing import sync
+from src.sim.timing import device_name, sync
 
 log = logging.getLogger("bench")
-
-
-def device_name(device: torch.device) -> str:
-    if device.type == "cuda":
-        return torch.cuda.get_device_name(device).replace(" ", "_")
-    return f"cpu-{torch.get_num_threads()}threads"
 
 
 def revision() -> str:
@@ -94,15 +88,8 @@ def time_policy(trainer: Trainer, epochs: int, captured: bool) -> float:
             act(obs)
 
     run = passes
-    if captured:
-        graph, stream = torch.cuda.CUDAGraph(), torch.cuda.Stream(env.device)
-        stream.wait_stream(torch.cuda.current_stream(env.device))
-        with torch.cuda.stream(stream):
-            trainer.ppo.act(obs, deterministic=True)
-        stream.synchronize()
-        with torch.cuda.graph(graph, stream=stream):
-            passes()
-        run = graph.replay
+    if captured:  # recorded as the rollout is (torch work only here)
+        run, _ = env.backend.capture(passes, lambda: trainer.ppo.act(obs, deterministic=True))
     run()
     sync(env.device)
     t0 = time.perf_counter()
@@ -123,10 +110,10 @@ def rollout_syncs(trainer: Trainer) -> str:
     torch.cuda.set_sync_debug_mode("error")
     try:
         trainer.collector(obs)
-        torch.cuda.set_sync_debug_mode("default")
     except RuntimeError as e:
-        torch.cuda.set_sync_debug_mode("default")
         return str(e).splitlines()[0].replace(" ", "_")[:80]
+    finally:
+        torch.cuda.set_sync_debug_mode("default")
     return "none"
 
 
@@ -159,9 +146,7 @@ def read_rows(path: Path) -> list[dict[str, float]]:
 
 def measure(cfg: DictConfig, run_dir: Path) -> str:
     b = cfg.bench
-    warm, epochs = int(b.warmup_epochs), int(b.epochs)
-    if epochs < 1 or warm < 1:
-        raise StageError(f"bench.epochs={epochs}, bench.warmup_epochs={warm}: both must be at least 1")
+    warm, epochs = int(b.warmup_epochs), int(b.epochs)  # positive integers (src/config_checks.py)
     if not cfg.method.learn:
         raise StageError(f"method={cfg.method.name} does not learn: the training benchmark needs a method that trains")
     store = Store(cfg)
@@ -202,7 +187,7 @@ def measure(cfg: DictConfig, run_dir: Path) -> str:
         else "-/-/- rows=-/-"
     )
     return (
-        f"samples_per_s={e2e:.0f} physics_per_s={samples / physics:.0f} ratio={e2e * physics / samples:.3f} "
+        f"samples_per_s={e2e:.0f} physics_per_s={samples / physics:.0f} ratio={e2e * physics / samples:.3g} "
         f"split_ms={parts} contacts={contacts} epochs={epochs} num_envs={env.num_envs} horizon={horizon} "
         f"capture={'on' if captured else 'off'} rollout_syncs={syncs} graph_vs_eager={agreement} "
         f"card={device_name(env.device)} rev={revision()}"

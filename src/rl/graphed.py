@@ -36,7 +36,6 @@ class CapturedRollout:
         self.env, self.policy, self.buffer, self.reward_fn, self.warmup = env, policy, buffer, reward_fn, warmup
         self.graphs: dict[tuple, tuple[Callable[[], None], torch.Tensor, list[dict]]] = {}
         self.eager = False
-        self.recorded = 0  # graphs recorded so far (logged)
 
     def key(self) -> tuple:
         c = self.env.conditions
@@ -69,10 +68,9 @@ class CapturedRollout:
             return infos
 
         replay, infos = self.env.backend.capture(rollout, warmup)
-        self.recorded += 1
         log.info(
             "rollout recorded as a CUDA graph (%d so far): %d steps of %d worlds",
-            self.recorded,
+            len(self.graphs) + 1,
             self.buffer.shape[1],
             self.env.num_envs,
         )

@@ -19,17 +19,9 @@ from src.app.env import make_env
 from src.app.store import Store
 from src.entry import stage_main
 from src.sim.backends import resolve_backend
-from src.sim.timing import sync, timed
+from src.sim.timing import device_name, sync, timed
 
 log = logging.getLogger("bench")
-
-
-def device_name(device: torch.device) -> str:
-    if device.type == "cuda":
-        return torch.cuda.get_device_name(device).replace(" ", "_")
-    import platform
-
-    return f"cpu-{platform.processor() or platform.machine()}-{torch.get_num_threads()}threads"
 
 
 def time_physics(env, steps: int, warmup: int) -> float:

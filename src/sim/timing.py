@@ -8,6 +8,15 @@ from collections.abc import Callable
 import torch
 
 
+def device_name(device: torch.device) -> str:
+    """The card's name (spaces as underscores), or the CPU's with its thread count: what benchmarks print."""
+    if device.type == "cuda":
+        return torch.cuda.get_device_name(device).replace(" ", "_")
+    import platform
+
+    return f"cpu-{platform.processor() or platform.machine()}-{torch.get_num_threads()}threads"
+
+
 def sync(device: torch.device) -> None:
     """Wait for the work queued on `device` (no-op on the CPU)."""
     if device.type == "cuda":

@@ -26,6 +26,7 @@ With kv/kp about 1/16 s this is stable for any inertia (the explicit step needs 
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import mujoco
@@ -112,8 +113,8 @@ class PDController:
 
     def set_gains(self, gains: Gains) -> None:
         """Copied into the controller's own tensors (a captured rollout reads their addresses)."""
-        for k in ("kp", "kv", "force", "strength"):
-            getattr(self.gains, k).copy_(getattr(gains, k))
+        for f in dataclasses.fields(Gains):
+            getattr(self.gains, f.name).copy_(getattr(gains, f.name))
         self.backend.set_dof_damping(self._qvel, self._base_damping + gains.kv)
 
     def apply(self, frame: torch.Tensor) -> torch.Tensor:
