@@ -161,3 +161,43 @@ def test_state_round_trip(reference):
     obs = torch.randn(5, 4)
     torch.testing.assert_close(a.act(obs, deterministic=True)[0], b.act(obs, deterministic=True)[0])
     torch.testing.assert_close(a.nets.value.module(obs), b.nets.value.module(obs))  # de-normalised values
+
+
+def test_the_kl_rule_adapts_the_rate_on_the_device(reference):
+    """rl_games' rule: / 1.5 when the KL is above twice the target, x 1.5 below half of it, within
+    [lr_min, lr_max]; the rate is a tensor the optimiser reads, so no value is read back to apply it."""
+    cfg = dataclasses.replace(reference, hidden=(8,), lr=1e-3, lr_min=1e-6, lr_max=1e-2, kl_target=0.01)
+    ppo = PPO(4, 2, 8, cfg, torch.device("cpu"))
+    assert ppo.optim.param_groups[0]["lr"] is ppo.lr_t
+    for kl, want in ((0.03, 1e-3 / 1.5), (0.001, 1e-3), (0.01, 1e-3), (0.001, 1.5e-3)):
+        ppo._adapt_lr(torch.tensor(kl))
+        assert ppo.lr == want
+    ppo._set_lr(9e-3)
+    ppo._adapt_lr(torch.tensor(0.0))
+    assert ppo.lr == 1e-2  # at lr_max
+    ppo._set_lr(1.2e-6)
+    ppo._adapt_lr(torch.tensor(1.0))
+    assert ppo.lr == 1e-6  # at lr_min
+
+
+def test_a_loaded_learner_steps_with_its_own_rate(reference):
+    """Loading an optimiser's state replaces its groups' rate by the saved number; the learner's rate
+    tensor is linked again, so the KL rule still reaches the steps."""
+    env = PointReach(8)
+    cfg = dataclasses.replace(reference, hidden=(16,))
+    a = PPO(env.obs_dim, env.act_dim, env.num_envs, cfg, env.device)
+    b = PPO(env.obs_dim, env.act_dim, env.num_envs, cfg, env.device)
+    buf, obs = make_buffer(env, 8), env.observe()
+    obs, _ = collect(env, a.explore, buf, obs, a.reward_fn)
+    a.update(buf, obs)
+    state = a.state_dict()
+    state["optim"]["param_groups"][0]["lr"] = 123.0  # as a checkpoint of a float rate holds it
+    b.load_state_dict(state)
+    assert b.optim.param_groups[0]["lr"] is b.lr_t and b.lr == a.lr
+    b._adapt_lr(torch.tensor(1.0))
+    assert b.optim.param_groups[0]["lr"].item() == b.lr < a.lr
+
+
+def test_a_captured_learner_needs_cuda(reference):
+    with pytest.raises(ValueError, match="records CUDA graphs"):
+        PPO(4, 2, 8, dataclasses.replace(reference, hidden=(8,)), torch.device("cpu"), capture=True)

@@ -191,6 +191,7 @@ def test_training_benchmark_prints_its_line_and_leaves_no_run(outputs):
     assert list(split) == ["physics", "env", "policy", "update", "bookkeeping"] and float(split["physics"]) > 0
     assert (fields["epochs"], fields["num_envs"], fields["horizon"], fields["capture"]) == ("2", "4", "8", "off")
     assert fields["card"].startswith("cpu") and fields["rev"] != "" and fields["contacts"] == "-/-/-"
+    assert fields["update_syncs"] == fields["update_graph_vs_eager"] == "-"  # measured on CUDA only
     assert "rl.capture=on" not in r.stderr and not list((outputs / "bench").glob("*"))  # the scratch run is gone
     bad = run_module("src.rl.bench", *args, "rl.capture=on")
     assert bad.returncode == 2 and "rl.capture=on: the rollout cannot be recorded as a CUDA graph" in bad.stderr

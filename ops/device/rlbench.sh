@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Training throughput on one GPU (python -m src.rl.bench, the reference's epoch: 4096 worlds x 32 steps, 4
 # minibatches, 5 mini-epochs): the rollout captured as a CUDA graph and eager, the code before this work
-# (a copy of it in outputs/mainsrc, carried; its log's epoch times) and SHARE runs sharing the card.
+# (a copy of it in outputs/mainsrc, carried; its log's epoch times), the buffers sized from measured use
+# (`sized`: NCONMAX, NJMAX) and k runs sharing the card (`share<k>`).
 # Summary lines -> $OUT/rlbench.txt, every log -> $OUT/rlbench-logs.tar.gz.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -18,6 +19,8 @@ pack() { tar czf "$out/rlbench-logs.tar.gz" -C /tmp rlb 2>/dev/null; }
 for step in ${STEPS:-captured eager main share}; do
   case $step in
     captured) bench captured rl.capture=on bench.epochs=${EPOCHS:-50} ;;
+    sized)  # the contact and constraint buffers sized from measured use
+      bench sized rl.capture=on bench.epochs=${EPOCHS:-50} sim.warp.nconmax=${NCONMAX:-16} sim.warp.njmax=${NJMAX:-256} ;;
     eager) bench eager rl.capture=off bench.epochs=${EAGER_EPOCHS:-20} ;;
     main)  # the former code at the same settings: its own training loop, timed by its log
       if [[ -d outputs/mainsrc ]]; then
@@ -35,15 +38,15 @@ print(f"[main] epochs={len(t)} epoch_ms={1e3 * sum(t) / len(t):.0f} samples_per_
       f" update_ms={1e3 * sum(float(r['time_update_s']) for r in rows) / len(t):.0f}")
 PY
       fi ;;
-    share)  # SHARE runs at once on this card
-      pids=()
-      for i in $(seq 1 "${SHARE:-4}"); do
+    share*)  # share<k> (default 4): k runs at once on this card
+      k=${step#share}; k=${k:-4}; pids=()
+      for i in $(seq 1 "$k"); do
         ( timeout "${LIMIT:-240}" python -m src.rl.bench $common rl.capture=on bench.epochs=${SHARE_EPOCHS:-20} \
-            seed=$i > "/tmp/rlb/share$i.log" 2>&1; echo "[share$i/${SHARE:-4}] rc=$? $(tail -n1 /tmp/rlb/share$i.log)" >> "$res" ) &
+            seed=$i > "/tmp/rlb/share$k-$i.log" 2>&1; echo "[share$i/$k] rc=$? $(tail -n1 /tmp/rlb/share$k-$i.log)" >> "$res" ) &
         pids+=($!)
       done
       for p in "${pids[@]}"; do wait "$p"; done
-      grep "^\[share" "$res" | tail -n "${SHARE:-4}" ;;
+      grep "^\[share./$k\]" "$res" | tail -n "$k" ;;
   esac
   pack
 done

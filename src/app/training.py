@@ -255,6 +255,7 @@ class Trainer:
             raise StageError(f"rl.capture=on: the rollout cannot be recorded as a CUDA graph here ({why_not})")
         if mode == "off" or why_not:
             return lambda obs: collect(stepper, policy, buffer, obs, reward_fn)
+        self.ppo.capture = True  # the update's minibatch steps too (src/rl/update_graph.py)
         return CapturedRollout(env, policy, buffer, reward_fn, warmup=lambda o: self.ppo.act(o, deterministic=True))
 
     def _check_stability(self, bad: int, world_steps: int) -> None:

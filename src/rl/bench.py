@@ -15,8 +15,10 @@ The last line: `samples_per_s=<end to end> physics_per_s=<physics only, samples/
 split_ms=physics:..,env:..,policy:..,update:..,bookkeeping:.. contacts=<mean>/<max>/<nconmax>
 rows=<max>/<njmax> epochs=<n> num_envs=<n> horizon=<n> capture=<on|off> rollout_syncs=<none | the first call
 that waited for the GPU in one more epoch's collection under torch's sync debug mode>
+update_syncs=<how often one more update waited for the GPU; 1 is its statistics at the end>
 graph_vs_eager=<the largest difference between an epoch replayed from the graph and stepped eagerly from the
-same state> card=<name> rev=<git revision>`.
+same state> update_graph_vs_eager=<the largest difference in the weights after one update replayed from its
+graphs and one run eagerly from the same state> card=<name> rev=<git revision>`.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import os
 import shutil
 import subprocess
 import time
+import warnings
 from pathlib import Path
 
 import torch
@@ -36,6 +39,7 @@ from src.app.store import Store
 from src.app.training import Trainer, prepare_run_dir
 from src.entry import stage_main
 from src.errors import StageError
+from src.rl.checkpoint import to_host
 from src.rl.graphed import CapturedRollout
 from src.rl.rollout import collect
 from src.sim.timing import device_name, sync
@@ -117,6 +121,41 @@ def rollout_syncs(trainer: Trainer) -> str:
     return "none"
 
 
+def update_syncs(trainer: Trainer) -> str:
+    """How many times one more update (on the last epoch's buffer) waits for the GPU ('-' on the CPU)."""
+    if trainer.env.device.type != "cuda":
+        return "-"
+    torch.cuda.synchronize(trainer.env.device)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        torch.cuda.set_sync_debug_mode("warn")
+        try:
+            trainer.ppo.update(trainer.collector.buffer, trainer.obs)
+        finally:
+            torch.cuda.set_sync_debug_mode("default")
+    return str(sum("synchroniz" in str(w.message) for w in seen))
+
+
+def update_agreement(trainer: Trainer) -> str:
+    """The largest difference in the weights after one update replayed from its graphs and the same update
+    run eagerly from the same state ('-' when the update is not captured)."""
+    ppo = trainer.ppo
+    if not ppo.capture:
+        return "-"
+    buffer, obs, state = trainer.collector.buffer, trainer.obs, to_host(ppo.state_dict())
+    ppo.update(buffer, obs)
+    replayed = [p.detach().clone() for p in ppo.params]
+    ppo.load_state_dict(state)
+    ppo.capture = False
+    try:
+        ppo.update(buffer, obs)
+    finally:
+        ppo.capture = True
+    diff = max((p.detach() - q).abs().max().item() for p, q in zip(ppo.params, replayed, strict=True))
+    ppo.load_state_dict(state)
+    return f"{diff:.1e}"
+
+
 def capture_agreement(trainer: Trainer) -> str:
     """The largest difference between one epoch replayed from the graph and the same epoch stepped eagerly
     from the same state and random numbers, over the buffer's observations, actions, rewards and values
@@ -167,7 +206,9 @@ def measure(cfg: DictConfig, run_dir: Path) -> str:
     mean = lambda key: sum(r.get(key, 0.0) for r in timed) / len(timed)  # noqa: E731
     e2e = samples * epochs / wall
     syncs = rollout_syncs(trainer)
+    waits = update_syncs(trainer)
     agreement = capture_agreement(trainer)
+    update_agreed = update_agreement(trainer)
     physics, use = time_physics(trainer, epochs)
     captured = isinstance(trainer.collector, CapturedRollout) and not trainer.collector.eager
     policy = time_policy(trainer, epochs, captured)
@@ -189,7 +230,8 @@ def measure(cfg: DictConfig, run_dir: Path) -> str:
     return (
         f"samples_per_s={e2e:.0f} physics_per_s={samples / physics:.0f} ratio={e2e * physics / samples:.3g} "
         f"split_ms={parts} contacts={contacts} epochs={epochs} num_envs={env.num_envs} horizon={horizon} "
-        f"capture={'on' if captured else 'off'} rollout_syncs={syncs} graph_vs_eager={agreement} "
+        f"capture={'on' if captured else 'off'} rollout_syncs={syncs} update_syncs={waits} "
+        f"graph_vs_eager={agreement} update_graph_vs_eager={update_agreed} "
         f"card={device_name(env.device)} rev={revision()}"
     )
 

@@ -17,7 +17,7 @@ the discounted return). The rollout storage is a preallocated TensorDict of batc
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import torch
@@ -29,6 +29,10 @@ from torchrl.objectives.value.functional import generalized_advantage_estimate
 
 from src.rl.loss import normal_log_prob, normalize_advantages, ppo_loss
 from src.rl.settings import ADVANTAGE_NORMS, PPOConfig
+from src.rl.update_graph import CapturedSteps
+
+STATS = ("loss_actor", "loss_critic", "kl", "clip_fraction", "entropy", "grad_norm")  # an update's statistics
+KL = STATS.index("kl")
 
 
 class RunningNorm(nn.Module):
@@ -165,7 +169,7 @@ class PPO:
     num_envs: int
     cfg: PPOConfig
     device: torch.device
-    lr: float = field(init=False)
+    capture: bool = False  # the minibatch steps replayed from CUDA graphs (src/rl/update_graph.py; CUDA only)
 
     def __post_init__(self) -> None:
         c = self.cfg
@@ -179,8 +183,20 @@ class PPO:
         params = list(self.nets.actor.parameters()) + list(self.nets.value.parameters())
         self.params = list({id(p): p for p in params}.values())
         self.epochs = c.mini_epochs(self.num_envs)
-        self.lr = c.lr
-        self.optim = torch.optim.Adam(self.params, lr=self.lr)
+        cuda = torch.device(self.device).type == "cuda"
+        # the learning rate lives on the device, where the KL rule adapts it without a read-back; float64 on
+        # the CPU (Adam reads it as a Python float there: the same steps as a float lr)
+        self.lr_t = torch.tensor(c.lr, dtype=torch.float32 if cuda else torch.float64, device=self.device)
+        # on CUDA a fused Adam that a graph can record (capturable: its step count stays on the device)
+        self.adam = {"fused": True, "capturable": True} if cuda else {}
+        self.optim = torch.optim.Adam(self.params, lr=self.lr_t, **self.adam)
+        if self.capture and not cuda:
+            raise ValueError(f"PPO(capture=True) records CUDA graphs; the learner is on {self.device}")
+        self.graphs: CapturedSteps | None = None
+
+    @property
+    def lr(self) -> float:
+        return float(self.lr_t)
 
     @torch.no_grad()
     def act(self, obs: torch.Tensor, deterministic: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
@@ -248,48 +264,60 @@ class PPO:
 
     def update(self, batch: TensorDict, next_obs: torch.Tensor) -> dict[str, float]:
         """One PPO update on a rollout `batch` [N, T] (observation, action, action_log_prob, state_value,
-        next/reward, next/done, next/terminated) whose last step is followed by `next_obs` (N, O)."""
+        next/reward, next/done, next/terminated) whose last step is followed by `next_obs` (N, O).
+
+        Nothing is read back to the host before the statistics at the end (one wait an update)."""
         data = self.advantages(batch, next_obs)
         n = data["observation"].shape[0]
         mb = max(1, n // self.cfg.minibatches)
-        stats_out: dict[str, list[torch.Tensor]] = {}
+        graphed = self.capture and not self.cfg.shuffle  # shuffled minibatches are gathered eagerly
+        if graphed:
+            if self.graphs is None or self.graphs.mb != mb:
+                self.graphs = CapturedSteps(self._step, self.params, self.optim, mb)
+            self.graphs.load(data)
+        stats: list[torch.Tensor] = []  # (len(STATS),) per minibatch step
         for _ in range(self.epochs):
             perm = torch.randperm(n, device=data["observation"].device) if self.cfg.shuffle else None
-            for i in range(0, n - mb + 1, mb):
+            for j, i in enumerate(range(0, n - mb + 1, mb)):
+                if graphed:
+                    stats.append(self.graphs.replay(j).clone())
+                    continue
                 # rl_games' minibatches are contiguous slices of the flat batch (views, no copy)
                 idx = perm[i : i + mb] if perm is not None else slice(i, i + mb)
-                out = self._step({k: v[idx] for k, v in data.items()})
-                for k, v in out.items():
-                    stats_out.setdefault(k, []).append(v)
-            recent = stats_out["kl"][-self.cfg.minibatches :]
-            self._adapt_lr(torch.stack(recent).mean().item())  # one wait per mini-epoch
+                stats.append(self._step({k: v[idx] for k, v in data.items()}))
+            self._adapt_lr(torch.stack(stats[-self.cfg.minibatches :])[:, KL].mean())
         # after the update: the loss must see the normaliser the rollout's log-probs were computed with
         self.obs_norm.update(batch["observation"])
-        values = torch.stack([torch.stack(v).mean() for v in stats_out.values()]).tolist()
-        result = dict(zip(stats_out, values, strict=True))
-        result["lr"] = self.lr
-        return result
+        values = torch.cat((torch.stack(stats).mean(0).to(self.lr_t.dtype), self.lr_t[None])).tolist()
+        return dict(zip((*STATS, "lr"), values, strict=True))
 
-    def _step(self, mb: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    def _step(self, mb: dict[str, torch.Tensor]) -> torch.Tensor:
+        """One gradient step on a minibatch -> its statistics (len(STATS),), on the device (reading them here
+        would stall the GPU once per value and minibatch; a captured step cannot read them at all)."""
         loc, scale, value = self.nets.heads(mb["observation"])
         total, terms = ppo_loss(loc, scale, value, mb, self.cfg)
         self.optim.zero_grad(set_to_none=True)
         total.backward()
         grad = torch.nn.utils.clip_grad_norm_(self.params, self.cfg.max_grad_norm)
         self.optim.step()
-        # detached device scalars: reading them here would stall the GPU once per value and minibatch
-        return {**terms, "grad_norm": grad.detach()}
+        return torch.stack([*(terms[k] for k in STATS[:-1]), grad.detach()])
 
-    def _adapt_lr(self, kl: float) -> None:
-        if kl > 2.0 * self.cfg.kl_target:
-            self._set_lr(max(self.cfg.lr_min, self.lr / 1.5))
-        elif kl < 0.5 * self.cfg.kl_target:
-            self._set_lr(min(self.cfg.lr_max, self.lr * 1.5))
+    @torch.no_grad()
+    def _adapt_lr(self, kl: torch.Tensor) -> None:
+        """rl_games' KL-adaptive rate, on the device: / 1.5 above twice the target, x 1.5 below half of it."""
+        c, lr, kl = self.cfg, self.lr_t, kl.double()  # compared in double, as a Python float would be
+        down, up = (lr / 1.5).clamp(min=c.lr_min), (lr * 1.5).clamp(max=c.lr_max)
+        lr.copy_(torch.where(kl > 2.0 * c.kl_target, down, torch.where(kl < 0.5 * c.kl_target, up, lr)))
 
     def _set_lr(self, lr: float) -> None:
-        self.lr = lr
+        """The rate, and the optimiser as this learner runs it: loading a state dict replaced its groups'
+        rate and flags by the saved ones, and left the step counts where the saved flags put them."""
+        self.lr_t.fill_(lr)
         for g in self.optim.param_groups:
-            g["lr"] = lr
+            g.update(lr=self.lr_t, foreach=None, fused=self.adam.get("fused"), capturable=bool(self.adam))
+        if self.adam:  # fused, capturable: float32 step counts beside the parameters
+            for s in self.optim.state.values():
+                s["step"] = s["step"].to(self.device, torch.float32)
 
     def state_dict(self) -> dict[str, Any]:
         return {
@@ -307,5 +335,6 @@ class PPO:
         self.reward_fn.load_state_dict(state["reward_fn"])
         if state["returns"].shape == self.reward_fn.ret.shape:
             self.reward_fn.ret.copy_(state["returns"])
-        self.optim.load_state_dict(state["optim"])
-        self._set_lr(state["lr"])
+        self.optim.load_state_dict(state["optim"])  # new state tensors: the recorded steps are stale
+        self.graphs = None
+        self._set_lr(float(state["lr"]))
