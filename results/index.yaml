@@ -30,6 +30,27 @@ headline:              # README's table: throughput on this card and the compari
   hand: allegro
 
 folders:
+  h200-2026-12-25-train-bench:
+    card: NVIDIA H200
+    date: '2026-12-25'
+    git: daeac1f
+    recipe: reference
+    command:
+    - bash ops/device/rlbench.sh   # STEPS="captured sized eager share2 share4 main" EPOCHS=50 SHARE_EPOCHS=20
+    - python -m src.rl.bench hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.capture=on bench.epochs=50
+    - python -m src.rl.bench hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.capture=on bench.epochs=50 sim.warp.nconmax=16 sim.warp.njmax=256
+    - python -m src.rl.bench hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.capture=on bench.epochs=20 seed=<1..k>   # k = 2, then 4 at once
+    - python -m src.rl.train hand=allegro clip=lidbox-0-100 method=ours sim=warp rl.horizon=32 rl.ppo.minibatches=4 rl.max_minutes=0.8   # at git 9c2d662
+    budget: '50 epochs after 5 of warm-up (sharing: 20, before: 46)'
+    note: >-
+      One H200 session, kernels prebuilt on a CPU, the scene as it was before the reference's collisions,
+      joint dynamics and masses became the defaults (git daeac1f: the rollout and the update's minibatch
+      steps replayed from CUDA graphs, a fused Adam). `nconmax_16-njmax_256` sizes the contact pool and the
+      constraint rows from the use measured here (at most 26 contacts in a world, 4 on average; at most 113
+      rows). `before` is the code of git 9c2d662 at the same settings, timed by its log. The eager step of
+      this call failed in the benchmark's own update check (fixed afterwards); the lines' `rev` field read
+      the device copy's stale git metadata. Two or four runs sharing the card make no more samples per second
+      together than one alone (318 k and 314 k against 362 k): one run already keeps the card busy.
   h100-2026-12-25-train-bench:
     card: NVIDIA H100 80GB HBM3
     date: '2026-12-25'
@@ -663,9 +684,20 @@ tables:
       to end, then the physics alone and the policy alone on the same state. An epoch's parts: physics (the
       physics-only time of its 32 control steps, 2 substeps each), env (the rest of the collection), policy,
       update (GAE and 20 minibatch steps), bookkeeping; the ratio is end to end over physics-only. `before`
-      is the code before this benchmark existed, trained at the same settings; `4 sharing` are four runs at
-      once on the card. The reference's full run (655 M samples) takes 655 M / (samples/s).
+      is the code before this benchmark existed, trained at the same settings; `k sharing` are k runs at
+      once on the card. The H100 rows ran the rollout's graph with an eager update (git 4cf31c0), the H200
+      rows the update's graphs too (daeac1f): the cards differ in the code as well. The reference's full run
+      (655 M samples) takes 655 M / (samples/s).
     files:
+      - h200-2026-12-25-train-bench/trainbench-4096.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-nconmax_16-njmax_256.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-before.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-2-sharing-run1.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-2-sharing-run2.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-4-sharing-run1.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-4-sharing-run2.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-4-sharing-run3.txt
+      - h200-2026-12-25-train-bench/trainbench-4096-4-sharing-run4.txt
       - h100-2026-12-25-train-bench/trainbench-4096.txt
       - h100-2026-12-25-train-bench/trainbench-4096-eager.txt
       - h100-2026-12-25-train-bench/trainbench-4096-before.txt

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from types import SimpleNamespace
 
 import pytest
 import torch
@@ -17,11 +18,7 @@ pytestmark = pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a C
 
 
 def filled_buffer(n: int, horizon: int, obs_dim: int, act_dim: int, device: torch.device):
-    class Shape:
-        num_envs, obs_dim, act_dim = n, obs_dim, act_dim
-
-    Shape.device = device
-    buf = make_buffer(Shape, horizon)
+    buf = make_buffer(SimpleNamespace(num_envs=n, obs_dim=obs_dim, act_dim=act_dim, device=device), horizon)
     g = torch.Generator(device=device).manual_seed(0)
     for key in ("observation", "action", "action_log_prob", "state_value", ("next", "reward")):
         buf[key] = torch.randn(buf[key].shape, generator=g, device=device)

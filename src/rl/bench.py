@@ -130,7 +130,7 @@ def update_syncs(trainer: Trainer) -> str:
         warnings.simplefilter("always")
         torch.cuda.set_sync_debug_mode("warn")
         try:
-            trainer.ppo.update(trainer.collector.buffer, trainer.obs)
+            trainer.ppo.update(trainer.buffer, trainer.obs)
         finally:
             torch.cuda.set_sync_debug_mode("default")
     return str(sum("synchroniz" in str(w.message) for w in seen))
@@ -142,7 +142,7 @@ def update_agreement(trainer: Trainer) -> str:
     ppo = trainer.ppo
     if not ppo.capture:
         return "-"
-    buffer, obs, state = trainer.collector.buffer, trainer.obs, to_host(ppo.state_dict())
+    buffer, obs, state = trainer.buffer, trainer.obs, to_host(ppo.state_dict())
     ppo.update(buffer, obs)
     replayed = [p.detach().clone() for p in ppo.params]
     ppo.load_state_dict(state)
