@@ -29,13 +29,19 @@ data:
   playback: demo      # demo: one demo frame per control step (as the reference); realtime: resample to the control rate
   seed: 0             # seed of the synthetic demonstrations and of the surface point sampling
   surface_points: 800 # P: dense surface points per object part (evaluation, contacts)
-  hinge_margin: 0.1   # rad added on both sides of the demonstrated hinge range for the joint limits (lower >= 0)
+  hinge_margin: 0.1   # rad added on both sides of the demonstrated hinge range for the joint limits (lower >= 0),
+                      # where the hinge's range is the clip's (data.object.hinge_limits)
   object:             # physics of the generated object models
     density: 500.0        # kg/m^3 -> part masses and inertias (a hollow household object)
     min_part_mass: 0.005  # kg, floor for tiny parts such as a bottle cap
     friction: 1.0         # sliding friction of the collision hulls
-    hinge_damping: 0.02   # N m s / rad
+    hinge_damping: 0.1    # N m s / rad (reference: 0.1 on the hinge, whatever its URDF says)
     hinge_armature: 0.001 # kg m^2, steadies a light lid
+    masses: source        # source: the source's own part masses and inertias (DexMachina: the decomp URDF's,
+                          # e.g. ketchup 0.57 kg; the synthetic objects: ARCTIC-like masses, the lidbox 1.09 kg
+                          # as ARCTIC's box), else from density | density: always from density
+    hinge_limits: source  # source: the hinge range of the source's URDF (reference) where it has one | clip:
+                          # the clip's demonstrated range +- hinge_margin
   coacd:              # convex decomposition of the part meshes (cached by mesh hash in <paths.cache>/coacd)
     threshold: 0.08         # concavity tolerance; lower = more hulls
     max_convex_hull: 12     # hull cap per part: collision cost matters on the GPU

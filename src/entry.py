@@ -16,9 +16,11 @@ A stage is a function `task(cfg) -> Path` wrapped by `stage_main`. The wrapper
 from __future__ import annotations
 
 import contextlib
+import errno
 import functools
 import logging
 import os
+import signal
 import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -381,6 +383,30 @@ def _prepare(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
     validate(cfg, own)
 
 
+DISK_ERRNOS = (errno.EROFS, errno.ENOSPC, errno.EACCES, errno.EDQUOT)  # a disk that refuses writes: one line
+
+
+class Terminated(BaseException):
+    """SIGTERM outside training's own graceful stop (src/rl/signals.py): unwinds the stage so that what it was
+    writing is cleaned up by the code writing it."""
+
+
+@contextlib.contextmanager
+def _terminate_cleanly() -> Iterator[None]:
+    def handler(signum, frame) -> None:
+        raise Terminated
+
+    try:
+        before = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, before)
+
+
 def stage_main(
     name: str,
     description: str,
@@ -400,8 +426,17 @@ def stage_main(
         def run(cfg: DictConfig) -> object:
             logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="[%(name)s] %(message)s", force=True)
             try:
-                _prepare(cfg, own)
-                out = task(cfg)
+                with _terminate_cleanly():
+                    _prepare(cfg, own)
+                    out = task(cfg)
+            except Terminated:  # raised where the stage was, so its `finally` blocks removed their temporary files
+                print(f"{name}: terminated (SIGTERM); nothing half-written was kept", file=sys.stderr)
+                sys.exit(143)
+            except OSError as e:
+                if e.errno not in DISK_ERRNOS:
+                    raise
+                print(f"{name}: cannot write {e.filename or 'a file'}: {e.strerror}", file=sys.stderr)
+                sys.exit(2)
             except (StageError, ArtifactError, SettingsError) as e:
                 code = getattr(e, "exit_code", 2)
                 if _in_multirun() and code < 128:  # a stop signal ends the whole sweep
@@ -424,7 +459,10 @@ def stage_main(
             for short, full in (aliases or {}).items():
                 overrides = [full + a[len(short) :] if a.startswith(short + "=") else a for a in overrides]
             if "--help" in flags or "-h" in flags:
-                print(help_text(name, description, overrides))
+                try:
+                    print(help_text(name, description, overrides), flush=True)
+                except BrokenPipeError:  # `--help | head`: the reader has what it wanted
+                    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
                 return
             err = check_group_overrides(overrides)
             if err:

@@ -189,7 +189,31 @@ def write_mano_npy(root: Path, obj: str = "boxy") -> Path:
 
 
 # ------------------------------------------------------------------------------------------ DexMachina
-def make_dexmachina(root: Path, obj: str = "boxy", decomp: bool = True) -> Path:
+BOXY_URDF = {  # the decomp URDF of make_dexmachina(urdf=True): per link mass, inertial origin xyz and rpy, inertia
+    "bottom": (0.57, (-0.01, 0.012, -0.003), (0.3, 0.0, 0.2), (3.3e-4, -1.6e-5, 2e-7, 1.9e-3, -6e-6, 1.8e-3)),
+    "top": (0.09, (0.007, 0.026, 0.0), (0.0, 0.1, 0.0), (2.2e-5, 1.6e-7, 0.0, 1.1e-5, 9e-8, 1.2e-5)),
+}
+BOXY_HINGE = (0.0, 2.85)
+
+
+def boxy_urdf(obj: str = "boxy") -> str:
+    links = []
+    for name, (m, xyz, rpy, (ixx, ixy, ixz, iyy, iyz, izz)) in BOXY_URDF.items():
+        links.append(
+            f'  <link name="{name}"><inertial><origin xyz="{" ".join(map(str, xyz))}" rpy="{" ".join(map(str, rpy))}"/>'
+            f'<mass value="{m}"/><inertia ixx="{ixx}" ixy="{ixy}" ixz="{ixz}" iyy="{iyy}" iyz="{iyz}" izz="{izz}"/>'
+            "</inertial></link>"
+        )
+    lo, hi = BOXY_HINGE
+    joint = (
+        '  <joint name="rotation" type="revolute"><origin xyz="0 0 0"/><axis xyz="0 0 -1"/>'
+        f'<parent link="bottom"/><child link="top"/><limit effort="1000" velocity="200" lower="{lo}" upper="{hi}"/>'
+        "</joint>"
+    )
+    return "\n".join([f'<robot name="{obj}">', joint, *links, "</robot>", ""])
+
+
+def make_dexmachina(root: Path, obj: str = "boxy", decomp: bool = True, urdf: bool = False) -> Path:
     s = boxy_state()
     from src.data.rotations import aa_to_quat
 
@@ -233,4 +257,7 @@ def make_dexmachina(root: Path, obj: str = "boxy", decomp: bool = True) -> Path:
             write_obj(folder / "decomp" / f"bottom_part{i}.obj", m.vertices, m.faces)
         m = box_mesh(*(np.asarray(TOP_MM) / 1000))
         write_obj(folder / "decomp" / "top_part0.obj", m.vertices, m.faces)
+    if urdf:  # DexMachina's decomp URDF: the parts' masses and inertias, the hinge's range
+        (folder / "decomp").mkdir(parents=True, exist_ok=True)
+        (folder / "decomp" / f"{obj}_decomp.urdf").write_text(boxy_urdf(obj))
     return root

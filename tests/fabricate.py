@@ -87,11 +87,14 @@ def demo_artifact(path: Path, object_dir: Path, T: int = 60, **traj) -> Path:
 
 
 def rest_retarget(path: Path, hand: HandModel, model: mujoco.MjModel, T: int) -> Path:
-    """Both hands held at their rest pose (wrists at the world origin, away from the object)."""
+    """Both hands held at their rest pose, 0.3 m to either side of the world origin and 0.5 m up: away from
+    the object, from each other and from the floor."""
     data = mujoco.MjData(model)
-    arrays = {}
+    arrays, rest = {}, {}
     for sm in hand.sides:
-        q = sm.rest_qpos.astype(np.float32)
+        q = rest[sm.side] = sm.rest_qpos.astype(np.float32).copy()
+        for name, v in zip(sm.wrist_trans, (-0.3 if sm.side == "left" else 0.3, 0.0, 0.5), strict=True):
+            q[sm.joints.index(name)] = v
         for j, name in enumerate(sm.joints):
             data.qpos[model.joint(f"{sm.side}/{name}").qposadr[0]] = q[j]
     mujoco.mj_kinematics(model, data)
@@ -109,8 +112,8 @@ def rest_retarget(path: Path, hand: HandModel, model: mujoco.MjModel, T: int) ->
         centres = np.stack([site(n) for n in sm.link_centre_sites])
         arrays.update(
             {
-                f"{s}/qpos_kin": np.tile(sm.rest_qpos, (T, 1)).astype(np.float32),
-                f"{s}/qpos": np.tile(sm.rest_qpos, (T, 1)).astype(np.float32),
+                f"{s}/qpos_kin": np.tile(rest[s], (T, 1)),
+                f"{s}/qpos": np.tile(rest[s], (T, 1)),
                 f"{s}/keypoints": np.tile(kp, (T, 1, 1)),
                 f"{s}/wrist_pose": np.tile(wrist, (T, 1)),
                 f"{s}/link_pos": np.tile(centres, (T, 1, 1)),

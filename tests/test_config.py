@@ -169,7 +169,7 @@ def test_a_run_saved_before_the_env_group_reads_as_today(compose, tmp_path):
     new = upgrade_run_config(old)
     assert set(new.method) == {"name", "learn", "curriculum"}
     e = section(new, "env")
-    assert (e.name, e.actions.mode, e.rewards.task_betas, e.rewards.weights["contact"]) == (
+    assert (e.name, e.actions.mode, e.rewards.task_betas, e.rewards.weights.contact) == (
         "default",
         "kinematic",
         (1.0, 20.0, 5.0),

@@ -58,7 +58,7 @@ def test_mjcf_contract(built):
     assert hinge.type[0] == mujoco.mjtJoint.mjJNT_HINGE and hinge.bodyid[0] == top.id
     np.testing.assert_allclose(model.jnt_axis[hinge.id], [0, 0, -1])
     np.testing.assert_allclose(model.jnt_range[hinge.id], [0.0, 1.5])
-    assert 0.01 <= model.dof_damping[model.jnt_dofadr[hinge.id]] <= 0.05
+    assert model.dof_damping[model.jnt_dofadr[hinge.id]] == pytest.approx(configured().physics.hinge_damping)
     for i in range(model.ngeom):
         g = model.geom(i)
         part = "bottom" if g.bodyid[0] == bottom.id else "top"

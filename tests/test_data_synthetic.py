@@ -19,7 +19,7 @@ from src.data.rotations import hinge_quat, quat_mul, quat_to_mat
 from src.data.show import show_demo
 from src.data.synthetic.hand import MIRROR
 from src.data.synthetic.motions import generate, sample_params
-from src.data.synthetic.objects import OBJECTS
+from src.data.synthetic.objects import MASSES, OBJECTS
 
 CLIPS = ("lidbox-0-100", "lidbox-0-300", "booklet-0-100", "booklet-0-300", "clamshell-0-300")
 TABLE_Z, TABLE_XY, TABLE_HALF = 0.95, (0.0, -0.08), 0.1
@@ -93,8 +93,9 @@ def test_clips_load_with_the_documented_meta(demos):
 def test_object_models_compile_with_plausible_mass(demos):
     for demo in demos.values():
         model = mujoco.MjModel.from_xml_path(str(object_xml(demo)))
-        total = model.body_mass[model.body("bottom").id] + model.body_mass[model.body("top").id]
-        assert 0.2 <= total <= 0.6
+        masses = [float(model.body_mass[model.body(p).id]) for p in ("bottom", "top")]
+        own = MASSES[demo.meta["object"]]  # ARCTIC-like part masses, else the density's
+        assert masses == pytest.approx(own, rel=1e-6) if own else 0.1 <= sum(masses) <= 0.6
         assert model.nq == 8 and model.njnt == 2
 
 
@@ -220,3 +221,21 @@ def test_show_draws_the_hands_on_the_object(demos, cache, compose, tmp_path):
     blue = (colours[:, 2] > 0.6) & (colours[:, 0] < 0.3) & (colours[:, 1] < 0.4)
     assert red.sum() > 500 and blue.sum() > 500
     json.dumps(demos["lidbox-0-100"].meta)  # meta stays plain JSON
+
+
+def test_a_truncated_generated_clip_is_reported_and_rebuilt(tmp_path, caplog):
+    import logging
+
+    from src.data.synthetic import check_synthetic, ensure_synthetic
+
+    cfg = {"hand_scale": 1.0, "clearance": 0.0015, "pregrasp": 0.04, "lift": [0.08, 0.12], "rotate_deg": [20, 40]}
+    cfg |= {"tilt_deg": [5, 12], "lid_deg": [60, 85]}
+    folder = ensure_synthetic("lidbox", 0, cfg, tmp_path)
+    seq = folder / "processed" / "seqs" / "s01" / "lidbox_use_01.npy"
+    whole = seq.read_bytes()
+    seq.write_bytes(whole[: len(whole) // 3])  # killed while copying, a full disk
+    assert check_synthetic(folder, "lidbox") is not None
+    with caplog.at_level(logging.WARNING, logger="data.synthetic"):
+        again = ensure_synthetic("lidbox", 0, cfg, tmp_path)
+    assert again == folder and "is unusable (processed/seqs/s01/lidbox_use_01.npy" in caplog.text
+    assert seq.read_bytes() == whole and check_synthetic(folder, "lidbox") is None

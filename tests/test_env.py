@@ -3,6 +3,8 @@ box: the controller leaves the object's weight to the hands, resets, the early r
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 import torch
 from fabricate import SUPPORT_TOP, demo_artifact, empty_contacts, rest_retarget, write_box_object
@@ -45,14 +47,15 @@ def load_clip(world, **traj):
     return demo, ret
 
 
-def make_env(world, B=8, backend="cpu", **traj):
-    """The environment as `make_env(store)` builds it, on the test box and a fabricated demo."""
+def make_env(world, B=8, backend="cpu", settings=None, **traj):
+    """The environment as `make_env(store)` builds it, on the test box and a fabricated demo (`settings`:
+    the env settings, default the composed config's)."""
     hand, model, cfg = world["hand"], world["model"], world["cfg"]
     demo, ret = load_clip(world, **traj)
     con = artifacts.load(empty_contacts(world["tmp"] / "con.npz", hand, T), "contacts")
     be = make_backend(model, B, backend, substeps=2)
     task = TaskData.from_artifacts(demo, ret, con, hand, 1 / 60, be.device)
-    return assemble(section(cfg, "env"), be, world["layout"], hand, task, SUPPORT_TOP)
+    return assemble(settings or section(cfg, "env"), be, world["layout"], hand, task, SUPPORT_TOP)
 
 
 def gains(B, kp=80.0, kv=5.0, force=50.0):
@@ -331,3 +334,19 @@ def test_the_step_keeps_its_state_in_place(world):
     assert all(getattr(env, k) is v for k, v in before.items())
     assert all(getattr(ctl.gains, k) is t for k, t in zip(("kp", "kv", "force", "strength"), gain_tensors, strict=True))
     assert (ctl.gains.kp == 40.0).all()
+
+
+def test_every_keypoint_observes_its_distance_to_each_part_unless_tips(world):
+    """The reference's -obt: every collision link's keypoint (tips included) to each part; `tips`: only the
+    fingertips, as before."""
+    e = section(world["cfg"], "env")
+    full = make_env(world, B=2)
+    tips = make_env(
+        world,
+        B=2,
+        settings=dataclasses.replace(e, observations=dataclasses.replace(e.observations, distance_links="tips")),
+    )
+    sm = world["hand"].sides[0]
+    parts = full.task.probe_points.shape[0]
+    assert full.obs_dim - tips.obs_dim == 2 * (len(sm.keypoint_sites) - len(sm.tip_sites)) * parts > 0
+    assert full._near.shape == (2, len(sm.keypoint_sites)) and tips._near.shape == (2, len(sm.tip_sites))

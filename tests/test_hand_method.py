@@ -9,6 +9,8 @@ and a few steps, about a second. All 30 cases take about 40 s on 2 cores; the fa
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 import torch
 from omegaconf import OmegaConf
@@ -47,7 +49,7 @@ def expected_obs_dim(hand, parts: int) -> int:
     for sm in hand.sides:
         A, J, Kp = sm.num_actions, len(sm.joints), len(sm.keypoint_sites)
         n += A + 2 * J + 3 * Kp + 3 + 4  # target error, joints, joint velocities, keypoints, wrist
-        n += parts * len(sm.tip_sites) + parts * len(sm.collision_bodies)  # tip distances, contact forces
+        n += parts * Kp + parts * len(sm.collision_bodies)  # every keypoint's distances, contact forces
     return n + 12 + 7 + 7 + 1  # object pose, error to the next frame, velocity; phase
 
 
@@ -74,7 +76,7 @@ def test_every_hand_steps_every_learning_method(hand, method, compose, stage_out
     assert env.act_dim == 2 * hand_model.sides[0].num_actions
     assert env.obs_dim == expected_obs_dim(hand_model, parts), (env.obs_dim, expected_obs_dim(hand_model, parts))
     w = e["rewards"]["weights"]
-    assert env.rewards.weights == w and env.controller == e["virtual_controller"]["kind"]
+    assert dataclasses.asdict(env.rewards.weights) == w and env.controller == e["virtual_controller"]["kind"]
     if method == "objdex":  # the method's own weights (conf/method/objdex.yaml) reach the environment
         assert w["imitation"] == w["bc"] == w["contact"] == 0.0 and env.rewards.task_betas == (1.0, 20.0, 5.0)
 

@@ -134,6 +134,7 @@ def test_stop_signal_saves_and_exits_with_one_line(outputs, sig, code):
     )
     assert not state["finished"] and iterations(run) == list(range(1, n + 1))
     assert not (run / "eval").exists()  # stopped: not evaluated
+    assert "stopped by rl.max_minutes" not in err  # a signal stopped it, not the wall-clock cap
     assert not (run / ".lock").exists()
 
 
@@ -189,6 +190,18 @@ def test_sweep_over_a_hyperparameter_runs_and_resumes_every_job(outputs):
         ("sim.backend=gpu", "sim.backend: expected one of auto, warp, cpu, got 'gpu'"),
         ("rl.best_by=add_auc", "rl.best_by: expected one of task, eval, got 'add_auc'"),
         ("rl.ppo.lr=[1", "no viable alternative at input '[1'"),
+        # a value of the wrong kind is refused, not read as something else (any string used to count as true)
+        ("sim.collision.hand_self=no", "sim.collision.hand_self: expected true or false, got 'no'"),
+        ("rl.ppo.shared=off", "rl.ppo.shared: expected true or false, got 'off'"),
+        ("rl.profile=maybe", "rl.profile: expected true or false, got 'maybe'"),
+        ("rl.ppo.hidden=64", "rl.ppo.hidden: expected a list of integers, got 64"),
+        ("sim.scene.support.size=[0.2,0.2]", "sim.scene.support.size: expected a list of 3 numbers, got [0.2, 0.2]"),
+        ("sim.scene.hand_damping=stiff", "sim.scene.hand_damping: expected a number or null, got 'stiff'"),
+        ("env.terminations.early_interval=5.5", "env.terminations.early_interval: expected an integer, got 5.5"),
+        ("+method.curriculum.kp_inti=3", "method.curriculum.kp_inti is not a setting"),
+        ("+env.rewards.weights.foo=1", "env.rewards.weights.foo is not a setting"),
+        ("+logger.print_evry=2", "logger.print_evry is not a setting (expected one of name, print_every)"),
+        ("logger.print_every=0", "logger.print_every: expected a positive integer, got 0"),
     ],
 )
 def test_bad_value_or_unknown_key_is_one_line_and_exit_2(override, message, entry):
@@ -353,3 +366,82 @@ def test_a_run_checkpointed_before_the_env_group_still_resumes(outputs):
     again = run_in_process("src.rl.train", *SMOKE, "method=objdex", f"paths.outputs={outputs}", "run.tag=-legacy")
     assert again.returncode == 0, again.stderr[-2000:]
     assert "another config" not in again.stderr
+
+
+# ------------------------------------------------------------------------ signals, disks and pipes: one line
+@pytest.mark.slow
+def test_sigterm_during_an_artifact_build_is_one_line_and_leaves_no_temporary_files(tmp_path):
+    out = tmp_path / "outputs"
+    cmd = [sys.executable, "-m", "src.contact", f"paths.outputs={out}", "clip=lidbox-0-300"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (out / "cache").exists():  # building has begun
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143, err[-3000:]
+    assert err.strip().splitlines()[-1] == "contact: terminated (SIGTERM); nothing half-written was kept"
+    assert "Traceback" not in err
+    leftovers = [p for p in out.rglob("*") if p.name.startswith(".") or p.suffix == ".tmp"]
+    assert not leftovers, leftovers
+
+
+def test_a_disk_that_refuses_writes_is_one_line_and_exit_2(tmp_path, monkeypatch):
+    import errno
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device", str(args[-1]))
+
+    monkeypatch.setattr(os, "replace", full)  # every atomic write ends in a rename
+    r = run_in_process("src.data.prepare", f"paths.outputs={tmp_path}")
+    assert r.returncode == 2, r.stderr[-3000:]
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("prepare: cannot write ") and last.endswith(": No space left on device")
+    assert "Traceback" not in r.stderr
+
+
+def test_help_into_a_closed_pipe_is_quiet():
+    r = subprocess.run(
+        f"{sys.executable} -m src.rl.train --help | head -n 1", shell=True, cwd=ROOT, capture_output=True, text=True
+    )
+    assert r.returncode == 0 and r.stdout.strip() and "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr
+
+
+def test_a_rejected_clip_leaves_no_run_directory(tmp_path, entry):
+    r = entry("src.rl.train", "rl=smoke", "clip=lidbox-0-5000", f"paths.outputs={tmp_path}")
+    assert r.returncode == 2, r.stderr[-2000:]
+    assert not (tmp_path / "runs").exists() or not any(p.is_file() for p in (tmp_path / "runs").rglob("*"))
+
+
+def test_the_eta_says_when_rl_max_minutes_ends_the_run_first(tmp_path):
+    from src.rl.logger import Logger
+    from src.rl.settings import CsvLoggerSettings
+
+    logger = Logger(tmp_path, CsvLoggerSettings("csv", 1))
+    logger._times = [2.0]
+    logger.budget(100, 60.0)  # 98 epochs left at 2 s need 196 s; the cap leaves 40
+    assert logger._budget_part({"iteration": 2, "wall_s": 20.0}).endswith("ETA 0:40 (rl.max_minutes)")
+    logger.budget(100, 10_000.0)
+    assert logger._budget_part({"iteration": 2, "wall_s": 20.0}).endswith("ETA 3:16")
+    logger.close()
+
+
+def test_a_stop_for_non_finite_rewards_blames_the_rewards_not_the_physics(tmp_path):
+    from types import SimpleNamespace
+
+    from src.app.training import Trainer
+    from src.errors import StageError
+
+    def stops(unstable: int, nonfinite: int) -> str:
+        t = SimpleNamespace(rl=SimpleNamespace(unstable_fraction=0.5, unstable_epochs=1), unstable_run=0, iteration=3)
+        t.run_dir = tmp_path
+        with pytest.raises(StageError) as e:
+            Trainer._check_stability(t, unstable, nonfinite, 100)
+        return str(e.value)
+
+    rewards = stops(0, 80)
+    assert "80 with non-finite rewards (check env.rewards" in rewards and "physics" not in rewards
+    physics = stops(80, 0)
+    assert "80 unstable (the physics diverges" in physics and "rewards" not in physics
+    assert "40 unstable" in stops(40, 40) and "40 with non-finite rewards" in stops(40, 40)

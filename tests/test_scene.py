@@ -92,24 +92,37 @@ def test_names_are_prefixed_and_the_world_is_as_configured(compose, stand_in):
     assert m.body("object/bottom").pos == pytest.approx([0, -0.08, 0.95])
 
 
-def test_hands_only_scene_has_no_contacts(compose):
-    """Without an object nothing collides: hands skip the floor, the support and each other."""
-    scene = build_scene(hand_of("allegro"), None, sim_cfg(compose))
-    m = scene.compile()
-    d = mujoco.MjData(m)
-    place_hands(scene, m, d)
-    for side in ("left", "right"):  # hands inside the support and overlapping each other
-        d.qpos[m.jnt_qposadr[m.joint(scene.joints(side)[0]).id]] = 0.0
-        d.qpos[m.jnt_qposadr[m.joint(scene.joints(side)[2]).id]] = 0.9
-    mujoco.mj_forward(m, d)
-    assert d.ncon == 0
+def test_hands_skip_the_support_and_each_other_only_when_told(compose):
+    """With `sim.collision.hand_hand` and `hand_world` off (the former scene) hands without an object touch
+    nothing, not even inside the support and each other; by default (the reference's) they touch both."""
+    counts = {}
+    for flags in (("sim.collision.hand_hand=false", "sim.collision.hand_world=false"), ()):
+        scene = build_scene(hand_of("allegro"), None, sim_cfg(compose, *flags))
+        m = scene.compile()
+        d = mujoco.MjData(m)
+        place_hands(scene, m, d)
+        for side in ("left", "right"):  # hands inside the support and overlapping each other
+            d.qpos[m.jnt_qposadr[m.joint(scene.joints(side)[0]).id]] = 0.0
+            d.qpos[m.jnt_qposadr[m.joint(scene.joints(side)[2]).id]] = 0.9
+        mujoco.mj_forward(m, d)
+        kinds = {
+            tuple(sorted(m.body(m.geom_bodyid[g]).name.split("/")[0] for g in (c.geom1, c.geom2)))
+            for c in d.contact[: d.ncon]
+        }
+        counts[flags] = (d.ncon, kinds)
+    assert counts[("sim.collision.hand_hand=false", "sim.collision.hand_world=false")][0] == 0
+    n, kinds = counts[()]
+    assert n > 0 and ("left", "right") in kinds and ("left", "world") in kinds and ("right", "world") in kinds
 
 
 def test_self_and_hand_hand_contacts_are_options(compose):
     hand = hand_of("inspire")
     counts = {}
-    off = ("sim.collision.hand_self=false",)  # the default is on (the reference's)
-    for flags in (off, (*off, "sim.collision.hand_hand=true"), ("sim.collision.hand_self=true",)):
+    world = ("sim.collision.hand_world=false",)  # hands off the floor: only the options measured here
+    off = ("sim.collision.hand_self=false", "sim.collision.hand_hand=false", *world)  # the defaults are on
+    hand_hand = ("sim.collision.hand_self=false", "sim.collision.hand_hand=true", *world)
+    hand_self = ("sim.collision.hand_self=true", "sim.collision.hand_hand=false", *world)
+    for flags in (off, hand_hand, hand_self):
         scene = build_scene(hand, None, sim_cfg(compose, *flags))
         m = scene.compile()
         d = mujoco.MjData(m)
@@ -128,9 +141,9 @@ def test_self_and_hand_hand_contacts_are_options(compose):
         names = [(m.body(a).name.split("/")[0], m.body(b).name.split("/")[0]) for a, b in pairs]
         counts[flags] = (rest_contacts, sum(a != b for a, b in names), sum(a == b for a, b in names), m.nexclude)
     assert counts[off] == (0, 0, 0, 0)
-    rest, cross, same, excludes = counts[(*off, "sim.collision.hand_hand=true")]
+    rest, cross, same, excludes = counts[hand_hand]
     assert rest == 0 and cross > 0 and same == 0 and excludes == 0
-    rest, cross, same, excludes = counts[("sim.collision.hand_self=true",)]
+    rest, cross, same, excludes = counts[hand_self]
     assert rest == 0 and cross == 0 and same > 0 and excludes > 0  # adjacent links are excluded at rest
 
 
@@ -184,3 +197,27 @@ def test_hands_touching_the_object_stay_stable(compose, stand_in, name):
     assert np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()
     assert worst < 0.05, f"{name}: a joint went {worst:.3f} past its limit"
     assert top_speed < 3.0, f"{name}: the object reached {top_speed:.1f} m/s"
+
+
+def test_hand_gains_of_the_config_reach_the_actuators(compose):
+    """`hand.gains.<group>` sets the servos of the training scene (the built MJCF's are the defaults), so an
+    override changes the physics and not only the run's name."""
+    from src.sim.world import compile_scene
+
+    cfg = compose()
+    hand = load_hand(cfg.hand)
+    model, _ = compile_scene(hand, None, section(cfg, "sim"))
+    mjcf = mujoco.MjModel.from_xml_path(str(hand.sides[0].mjcf))
+    n = mjcf.nu
+    np.testing.assert_array_equal(model.actuator_gainprm[:n, 0], mjcf.actuator_gainprm[:, 0])
+    np.testing.assert_array_equal(model.actuator_biasprm[:n, :3], mjcf.actuator_biasprm[:, :3])
+    np.testing.assert_array_equal(model.actuator_forcerange[:n], mjcf.actuator_forcerange)
+    stiff = compose("hand.gains.finger.kp=1000", "hand.gains.finger.kv=7", "hand.gains.wrist_trans.force=55")
+    model, _ = compile_scene(load_hand(stiff.hand), None, section(stiff, "sim"))
+    groups = np.array(hand.sides[0].groups * 2)
+    fingers, trans = groups == "finger", groups == "wrist_trans"
+    assert (model.actuator_gainprm[fingers, 0] == 1000).all() and (
+        model.actuator_biasprm[fingers, 1:3] == [-1000, -7]
+    ).all()
+    assert (model.actuator_forcerange[trans] == [-55, 55]).all()
+    assert (model.actuator_gainprm[~fingers, 0] == np.tile(mjcf.actuator_gainprm[:, 0], 2)[~fingers]).all()

@@ -32,7 +32,9 @@ def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_output
     assert max(row["slots_demo"] for row in rows) > 0  # the demonstration touches the box
     assert max(row["slots_both"] for row in rows) > 0  # and so, somewhere, does the replay: the sensors read
     gaps = [row["gap_mm"] for row in rows if row["gap_mm"] == row["gap_mm"]]
-    assert gaps and all(-50.0 < g < 200.0 for g in gaps) and min(gaps) < 5.0  # mm; 200: the distance cap
+    # mm; 200: the distance cap. The closest approach of the replay: under 5 mm in the former scene, 9.2 mm
+    # in the reference's (its armature 0.1 and damping 1.0 slow the wrists' tracking; the hands touch the support)
+    assert gaps and all(-50.0 < g < 200.0 for g in gaps) and min(gaps) < 10.0
     gates = {ln.split(":")[0][5:]: ln for ln in r.stdout.splitlines() if ln.startswith("gate ")}
     assert list(gates) == ["task", "imitation", "bc", "contact", "length"]
     # the gates read the episodes as the curriculum's deques do: weighted per-step means over the whole clip,
@@ -42,6 +44,12 @@ def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_output
         got = float(gates[k].split("weighted mean a step ")[1].split()[0])
         assert got == pytest.approx(w * sum(row[k] for row in rows) / len(rows), abs=2e-4), gates[k]
     assert "mean episode length 99.0000" in gates["length"] and "passes" in gates["length"]
+    # the lift: the demonstration lifts the box (8-12 cm, data.synthetic.lift); the line reads the columns
+    demo_rise, rise = max(row["demo_rise_mm"] for row in rows), max(row["rise_mm"] for row in rows)
+    assert 80.0 - 1.0 <= demo_rise <= 120.0 + 1.0 and abs(rows[0]["rise_mm"]) < 5.0
+    lift = next(ln for ln in r.stdout.splitlines() if ln.startswith("lift: "))
+    share = f"{100 * rise / demo_rise:.0f} % of the demonstration's {demo_rise:.1f} mm"
+    assert lift == f"lift: the object rose at most {rise:.1f} mm, {share}"
 
 
 def test_a_saved_curriculum_sets_the_replays_conditions(compose, stage_outputs):
@@ -59,9 +67,11 @@ def test_a_saved_curriculum_sets_the_replays_conditions(compose, stage_outputs):
     kp = first.conditions.gains.kp  # (worlds, 7) drawn per world and DoF in [0.8, 1] x 80
     assert kp.min() >= 64.0 - 1e-4 and kp.max() <= 80.0 + 1e-4 and kp.std() > 0
     assert saved.conditions.gains.kp.abs().max() == 0.0
-    # alone, the replayed hands hold the box less closely to the demonstration than with the controller
+    # without the controller the box stays lower and further from the demonstration: at kp 80 it carries part
+    # of the 1.09 kg lidbox (it sags about m g / kp, 13 cm, so it lifts the box a little, the hands not at all)
     err = [sum(row["err_pos"] for row in r.rows) / len(r.rows) for r in (first, saved)]
-    assert err[1] > 1.5 * err[0], err
+    rise = [sum(row["rise_mm"] for row in r.rows) / len(r.rows) for r in (first, saved)]
+    assert err[1] > err[0] and rise[0] > rise[1] + 1.0, (err, rise)
 
 
 def test_a_saved_maniptrans_schedule_is_read_at_its_epoch(compose, stage_outputs):

@@ -137,7 +137,7 @@ def test_prebuild_writes_cuda_binaries_for_every_variant_without_a_gpu(tmp_path)
     "override, message",
     [
         ("prebuild.format=elf", "prebuild.format is 'elf'; expected cubin or ptx"),
-        ("prebuild.arch=sm90", "whole numbers"),
+        ("prebuild.arch=sm90", "prebuild.arch: expected an integer, got 'sm90'"),
     ],
 )
 def test_prebuild_bad_options_are_one_line_errors(override, message, tmp_path, entry):

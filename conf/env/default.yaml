@@ -7,6 +7,8 @@ actions:
   wrist_rot_scale: 1.0     # rad, s_R: wrist rotation residual per unit action (reference: 1.0)
   wide_margin: [0.2, 0.5]  # m, rad: train-time wrist limits = the clip's range +- this (reference); also the
                            # joint ranges of the BC reward
+  wrist_limits: clip       # hybrid wrist targets clamped to those limits (reference), or `joint`: to the
+                           # joints' own range only (+-5 m, +-6.2 rad)
 rewards:              # src/rl/rewards.py; weights and betas from the reference's example command
   weights: {task: 1.0, imitation: 0.3, bc: 0.3, contact: 3.0, action: 0.01, force: 0.1}
   task_betas: [10.0, 1.0, 5.0]   # position [1/m], rotation [1/rad], hinge [1/rad^2] (exp(-b d^2 / 2))
@@ -25,8 +27,15 @@ terminations:         # src/rl/env.py; evaluation keeps only the fall
   max_keypoint_error: 0.0   # m, > 0 ends an episode whose mean keypoint error exceeds it (off: reference)
   max_object_error: 0.0     # m, the same for the object position error
   max_object_rotation: 0.0  # rad, the same for the object rotation error
-observations: {qvel: 0.1, ang_vel: 0.25, lin_vel: 2.0, force: 0.01, clip: 5.0}
-probe_points: 300     # object surface points per part used for fingertip distances
+observations:
+  qvel: 0.1
+  ang_vel: 0.25
+  lin_vel: 2.0
+  force: 0.01
+  clip: 5.0
+  distance_links: keypoints  # whose distance to each part is observed: every keypoint of each hand (a site
+                             # per collision link and the tips, the reference's -obt) | tips (fingertips only)
+probe_points: 300     # object surface points per part used for the keypoints' distances
 stagger: false        # true: training starts every world at a random frame once, so episodes end out of step
                       # (the reference starts them all at frame 0)
 virtual_controller:   # src/sim/virtual_controller.py; its gains come from method.curriculum

@@ -16,11 +16,16 @@ scene:
     top: 0.95             # m, height of the top face
     size: [0.2, 0.2, 0.1] # m, full extents x, y, z
     friction: 1.0
+    sizes:                # per object, instead of size (reference: the notebook's support is smaller)
+      notebook: [0.15, 0.15, 0.1]
   object_pos: [0.0, 0.0, 0.0]   # m, where the object's free joint starts (episodes set it from the demo)
   hand_gravcomp: 0.8      # body gravity compensation of the hands (reference 0.8; 1 holds a floating hand still)
+  hand_armature: 0.1      # on every hand DoF, wrist included (reference: its simulator ignores the URDF's
+  hand_damping: 1.0       # dynamics and sets these); null: the hand model's own (assets/hands/*.xml)
 collision:                # hand geoms always touch the object; these add more pairs (slower)
   hand_self: true         # contacts between links of one hand (reference: on; adjacent and palm-proximal pairs excluded)
-  hand_hand: false        # contacts between the left and the right hand
+  hand_hand: true         # contacts between the left and the right hand (reference: on)
+  hand_world: true        # contacts of the hands with the floor and the support (reference: on)
 warp:                     # MuJoCo Warp buffers per world: too small drops contacts or constraint rows (such a
                           # world is reset as unstable), too large costs speed; check `overflow` in the bench
   nconmax: 64             # contacts per world (a pool: one world may use more)

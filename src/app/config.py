@@ -11,18 +11,24 @@ from typing import TypeVar
 from omegaconf import DictConfig, OmegaConf
 
 from src.contact.settings import ContactSettings
-from src.data.settings import DataSettings
+from src.data.settings import HINGE_LIMITS, OBJECT_MASSES, DataSettings
 from src.eval.settings import EvalSettings
 from src.retarget.settings import RetargetSettings
+from src.rl.curriculum import make_curriculum
 from src.rl.settings import (
     ACTION_MODES,
     ADVANTAGE_NORMS,
     BEST_BY,
     CAPTURE,
     CURRICULUM_TYPES,
+    DISTANCE_LINKS,
+    LOGGERS,
+    WRIST_LIMITS,
+    CsvLoggerSettings,
     EnvSettings,
     MethodSettings,
     RLSettings,
+    WandbLoggerSettings,
 )
 from src.settings import SettingsError, plain, typed
 from src.sim.settings import (
@@ -79,12 +85,16 @@ TOP_LEVEL = (*SECTIONS, "hand", "clip", "logger", "seed", "dry_run", "device")
 # the options that take one of a few names, with the names (defined by the stages that read them): a value
 # that is none of them fails before a stage starts (src/config_checks.py), not when its stage reaches it
 CHOICES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("data.object.masses", OBJECT_MASSES),
+    ("data.object.hinge_limits", HINGE_LIMITS),
     ("sim.backend", BACKENDS),
     ("sim.integrator", tuple(INTEGRATORS)),
     ("sim.solver", tuple(SOLVERS)),
     ("sim.cone", tuple(CONES)),
     ("env.virtual_controller.kind", CONTROLLERS),
     ("env.actions.mode", ACTION_MODES),
+    ("env.actions.wrist_limits", WRIST_LIMITS),
+    ("env.observations.distance_links", DISTANCE_LINKS),
     ("method.curriculum.type", CURRICULUM_TYPES),
     ("rl.best_by", BEST_BY),
     ("rl.capture", CAPTURE),
@@ -108,16 +118,43 @@ def validate(cfg: DictConfig, own: tuple[str, ...] = ()) -> None:
         raise SettingsError(f"{unknown[0]} is not a setting (expected one of {', '.join(sorted({*TOP_LEVEL, *own}))})")
     for key in SECTIONS:
         section(cfg, key)
+    logger_settings(cfg)
+    if OmegaConf.select(cfg, "method.curriculum") is not None:  # typed as training will (a typo'd key fails now)
+        make_curriculum(plain(cfg.method.curriculum), int(cfg.rl.max_epochs), 100)
     hand = plain(cfg.get("hand"))
     if isinstance(hand, dict):
         check_hand_keys(hand)
 
 
+def logger_settings(cfg: DictConfig) -> CsvLoggerSettings | WandbLoggerSettings:
+    """The `logger` group typed by its name (csv or wandb)."""
+    node = plain(cfg.get("logger"))
+    name = node.get("name") if isinstance(node, dict) else None
+    if name not in LOGGERS:
+        raise SettingsError(f"logger.name: expected one of {', '.join(LOGGERS)}, got {name!r}")
+    return typed(LOGGERS[name], node, "logger")
+
+
 LEGACY_METHOD_ENV_KEYS = ("actions", "rewards", "terminations", "virtual_controller")
 
 
-# what a run trained with before these were settings (2026-12-25): TorchRL's loss, an eager rollout
-LEGACY_RL = {"rl.ppo.shuffle": True, "rl.ppo.advantage_norm": "minibatch", "rl.capture": "off"}
+# what a run trained with before these were settings (2026-12-25): TorchRL's loss, an eager rollout; the wrist
+# clamped to its joints' range, fingertip distances only, the hand models' own joint dynamics, hands touching
+# only the object (and themselves), one support size, object masses from density, the clip's hinge range
+LEGACY = {
+    "rl.ppo.shuffle": True,
+    "rl.ppo.advantage_norm": "minibatch",
+    "rl.capture": "off",
+    "env.actions.wrist_limits": "joint",
+    "env.observations.distance_links": "tips",
+    "sim.scene.hand_armature": None,
+    "sim.scene.hand_damping": None,
+    "sim.scene.support.sizes": {},
+    "sim.collision.hand_world": False,
+    "data.object.masses": "density",
+    "data.object.hinge_limits": "clip",
+}
+_ABSENT = object()
 
 
 def upgrade_run_config(cfg: DictConfig) -> DictConfig:
@@ -125,13 +162,27 @@ def upgrade_run_config(cfg: DictConfig) -> DictConfig:
     - Runs written before method presets set `env.*` themselves (before 2026-12-23) kept a method's own
       actions, rewards, terminations and virtual controller under `method`, merged into `env` when the
       environment was built: merge them now.
-    - Runs written before `rl.ppo.shuffle`, `rl.ppo.advantage_norm` and `rl.capture` (before 2026-12-25)
-      trained on shuffled minibatches with advantages normalised per minibatch, stepping eagerly: say so."""
+    - Runs written before the settings of `LEGACY` (before 2026-12-25) trained as those values say (e.g.
+      shuffled minibatches, eager steps, the hands' own joint dynamics): say so where the key is absent."""
     own = {k: cfg.method[k] for k in LEGACY_METHOD_ENV_KEYS if k in cfg.method}
-    has_rl = OmegaConf.select(cfg, "rl.ppo") is not None
-    missing = {k: v for k, v in LEGACY_RL.items() if has_rl and OmegaConf.select(cfg, k) is None}
+
+    def absent(key: str) -> bool:  # from a node the run has (a stage's config may hold some sections only)
+        return (
+            OmegaConf.select(cfg, key.rsplit(".", 1)[0]) is not None
+            and OmegaConf.select(cfg, key, default=_ABSENT) is _ABSENT
+        )
+
+    missing = {k: v for k, v in LEGACY.items() if absent(k)}
     if not own and "name" in cfg.env and not missing:
         return cfg
+    cfg = cfg.copy()
+    if own or "name" not in cfg.env:
+        for k in own:
+            del cfg.method[k]
+        cfg.env = OmegaConf.merge({"name": "default"}, cfg.env, own)
+    for key, value in missing.items():
+        OmegaConf.update(cfg, key, value, force_add=True)
+    return cfg
     cfg = cfg.copy()
     if own or "name" not in cfg.env:
         for k in own:

@@ -63,7 +63,9 @@ def assemble(
 ) -> BimanualEnv:
     """The environment of settings `e` around a backend and a task (what `make_env` does once it has them)."""
     a = e.actions
-    actions = ActionMap.build(hand, task.q_ref_act, a.mode, a.wrist_trans_scale, a.wrist_rot_scale, a.wide_margin)
+    actions = ActionMap.build(
+        hand, task.q_ref_act, a.mode, a.wrist_trans_scale, a.wrist_rot_scale, a.wide_margin, a.wrist_limits
+    )
     vc = e.virtual_controller
     terminations = e.terminations.config(support_top)
     return BimanualEnv(

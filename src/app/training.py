@@ -20,7 +20,7 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from src.app.config import plain, section, upgrade_run_config
+from src.app.config import logger_settings, plain, section, upgrade_run_config
 from src.app.env import make_env
 from src.app.evaluation import evaluate_run, rollout, score
 from src.app.store import Store
@@ -142,10 +142,13 @@ class Trainer:
         if "env" in s:
             self.resumed_env = {"env": s["env"], "obs": s["obs"]}
 
-    def save(self, name: str, background: bool = True) -> None:
+    def save(self, name: str, background: bool = True, fallback: bool = False) -> None:
         """best.pt or last.pt (with the episodes in flight); written by a worker thread while training goes on,
-        or now (`background=False`, after the earlier writes have finished)."""
+        or now (`background=False`, after the earlier writes have finished). `fallback`: a best.pt that no
+        score chose (the run's last state), dropped if the run trains on."""
         path, state = self.run_dir / f"{name}.pt", self.state(with_env=name == "last")
+        if fallback:
+            state["fallback"] = True
         if background:
             self.saver.save(path, state)
         else:
@@ -155,7 +158,7 @@ class Trainer:
     # ----------------------------------------------------------------------------- the loop
     def run(self) -> None:
         cfg, env = self.cfg, self.env
-        logger = Logger(self.run_dir, cfg.logger, resume_from=self.iteration if self.iteration else None)
+        logger = Logger(self.run_dir, logger_settings(cfg), resume_from=self.iteration if self.iteration else None)
         start, budget = time.perf_counter() - self.wall, 60.0 * self.rl.max_minutes
         logger.budget(self.max_epochs, budget)  # epoch i/N, elapsed and ETA on the progress line
         if self.resumed_env is None:
@@ -167,7 +170,7 @@ class Trainer:
             settings = self.curriculum.log() if self.curriculum is not None else {}
             env.load_state_dict(self.resumed_env["env"])
             obs = self.resumed_env["obs"].to(env.device)
-        buffer = make_buffer(env, self.rl.horizon)
+        self.buffer = buffer = make_buffer(env, self.rl.horizon)  # the epoch's rollout storage
         log.info(
             "training %s: %d worlds, obs %d, actions %d, epoch %d of %d",
             self.run_dir,
@@ -204,7 +207,7 @@ class Trainer:
                 self.env_steps += env.num_envs * self.rl.horizon
                 row = self._bookkeeping(infos, update, settings)
                 settings = row["settings"]
-                self._check_stability(row["unstable"] + row["nonfinite"], env.num_envs * self.rl.horizon)
+                self._check_stability(row["unstable"], row["nonfinite"], env.num_envs * self.rl.horizon)
                 row.update(
                     iteration=self.iteration,
                     env_steps=self.env_steps,
@@ -231,7 +234,7 @@ class Trainer:
             raise
         self.saver.wait()  # the epochs' checkpoints are on disk before the final ones
         self.finished = self.iteration >= self.max_epochs
-        if not self.finished:
+        if not self.finished and not signals.stop_requested():
             log.info(
                 "stopped by rl.max_minutes=%s at epoch %d of %d: re-run with a larger rl.max_minutes to continue",
                 self.rl.max_minutes,
@@ -239,8 +242,10 @@ class Trainer:
                 self.max_epochs,
             )
         self.save("last", background=False)
-        if not (self.run_dir / "best.pt").exists():
-            self.save("best", background=False)
+        # the fallback best.pt of a run that never qualified one, written only once the run is finished: an
+        # earlier one (at a stop) would be kept on resume and pass for this run's best over a later one
+        if self.finished and not (self.run_dir / "best.pt").exists():
+            self.save("best", background=False, fallback=True)
         logger.close()
         self._write_policy_artifact()
 
@@ -258,16 +263,25 @@ class Trainer:
         self.ppo.capture = True  # the update's minibatch steps too (src/rl/update_graph.py)
         return CapturedRollout(env, policy, buffer, reward_fn, warmup=lambda o: self.ppo.act(o, deterministic=True))
 
-    def _check_stability(self, bad: int, world_steps: int) -> None:
-        """Stop with a clear error when more than rl.unstable_fraction of the world-steps were unstable (or
-        non-finite) in rl.unstable_epochs epochs in a row: the physics has diverged, nothing is learned."""
+    def _check_stability(self, unstable: int, nonfinite: int, world_steps: int) -> None:
+        """Stop with a clear error when more than rl.unstable_fraction of the world-steps were unstable (the
+        physics diverged) or had non-finite rewards in rl.unstable_epochs epochs in a row: nothing is learned.
+        The message blames what happened: the physics, the rewards, or both."""
         fraction, epochs = self.rl.unstable_fraction, self.rl.unstable_epochs
+        bad = unstable + nonfinite
         self.unstable_run = self.unstable_run + 1 if bad > fraction * world_steps else 0
         if epochs and self.unstable_run >= epochs:
+            why = []
+            if unstable:
+                why.append(
+                    f"{unstable} unstable (the physics diverges: check sim.timestep, the controller and hand gains)"
+                )
+            if nonfinite:
+                why.append(f"{nonfinite} with non-finite rewards (check env.rewards and the demonstration's values)")
+            log_csv = self.run_dir / "log.csv"
             raise StageError(
-                f"epoch {self.iteration}: {bad} of {world_steps} world-steps unstable or non-finite, over "
-                f"rl.unstable_fraction={fraction} for {epochs} epochs in a row; the physics diverges (check "
-                f"sim.timestep, the controller and hand gains); stopping (see {self.run_dir / 'log.csv'})"
+                f"epoch {self.iteration}: of {world_steps} world-steps, {' and '.join(why)}; over "
+                f"rl.unstable_fraction={fraction} for {epochs} epochs in a row; stopping (see {log_csv})"
             )
 
     def _bookkeeping(self, infos: list[dict], update: dict, settings: dict) -> dict:
@@ -407,6 +421,25 @@ def _drop_later_best(run_dir: Path, iteration: int) -> None:
         best.unlink()
 
 
+def _drop_finished_results(run_dir: Path) -> None:
+    """What an earlier finish of a run that now trains on left: its fallback best.pt (the last state of a
+    shorter budget, which would pass for this budget's best) and its evaluations."""
+    best, stale = run_dir / "best.pt", []
+    if best.exists():
+        try:
+            fallback = bool(ckpt.load(best).get("fallback", False))
+        except StageError:
+            fallback = True  # unreadable: nothing to keep
+        if fallback:
+            best.unlink()
+            stale.append("best.pt (the fallback of an earlier finish)")
+    if (run_dir / "eval").exists():
+        shutil.rmtree(run_dir / "eval")
+        stale.append("eval/ (of an earlier finish)")
+    if stale:
+        log.info("%s trains on: removed %s", run_dir, ", ".join(stale))
+
+
 def train(cfg: DictConfig, run_dir: Path) -> Path:
     """Train (or, for a method that does not learn, evaluate) the run in `run_dir`, whose lock the caller
     holds; resume from its last.pt if there is one; evaluate the chosen checkpoint."""
@@ -420,11 +453,37 @@ def train(cfg: DictConfig, run_dir: Path) -> Path:
     trainer = Trainer(store, run_dir)
     if state is not None:
         trainer.restore(state)
-        log.info("resuming %s at iteration %d", run_dir, trainer.iteration)
+        trainer.finished = trainer.iteration >= trainer.max_epochs  # a larger rl.max_epochs trains on
+        log.info("resuming %s at iteration %d of %d", run_dir, trainer.iteration, trainer.max_epochs)
+        if not trainer.finished:
+            _drop_finished_results(run_dir)
     if not trainer.finished:
         trainer.setup += time.perf_counter() - began  # total_s in log.csv counts it: time to solve includes it
         with signals.graceful_stop():
             trainer.run()
         signals.raise_if_stopped(trainer.iteration, run_dir)
-    evaluate_run(store, run_dir, run_dir / f"{trainer.eval.checkpoint}.pt", trainer.eval_env)
+    if not trainer.finished:  # stopped by rl.max_minutes: no evaluation of an unfinished run
+        log.info("not evaluated: the run is at epoch %d of %d", trainer.iteration, trainer.max_epochs)
+        return run_dir
+    evaluate_run(store, run_dir, checkpoint_to_score(run_dir, trainer.eval.checkpoint), trainer.eval_env)
     return run_dir
+
+
+def checkpoint_to_score(run_dir: Path, name: str) -> Path:
+    """The finished run's checkpoint `name` (best or last). A best.pt that is missing or unreadable is
+    removed with the evaluation that scored it, and last.pt is scored instead, with a warning that says so."""
+    path = run_dir / f"{name}.pt"
+    try:
+        ckpt.load(path)
+        return path
+    except (StageError, OSError) as e:
+        if name != "best":
+            raise
+        why = str(e)
+    stale = [p for p in (path, run_dir / "eval" / "best-eval.npz") if p.exists()]
+    for p in stale:
+        p.unlink()
+    log.warning(
+        "%s (%s); removed %s; scoring last.pt instead", path, why, ", ".join(p.name for p in stale) or "nothing"
+    )
+    return run_dir / "last.pt"

@@ -9,6 +9,10 @@ Layout under `data.root` (DexMachina's assets/arctic/):
     <obj>/bottom_watertight_tiny.obj, <obj>/top_watertight_tiny.obj   part meshes, metres, canonical frame
     <obj>/decomp/*_part<i>.obj       convex parts (file names containing `top` or `bottom`), used instead of
                                      CoACD when present
+    <obj>/decomp/<obj>_decomp.urdf   links `bottom` and `top` with their <inertial> (mass, centre of mass and
+                                     inertia in the part frame), the revolute joint's <limit>: the object's
+                                     physics as the reference simulates it (`data.object.masses`,
+                                     `data.object.hinge_limits`)
 Frames are ARCTIC's (30 fps), world frame z up.
 """
 
@@ -16,14 +20,15 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 
 from src.data.arctic import ARCTIC_FPS, SIDE_KEY, load_pickled_dict, sequence_file
 from src.data.clips import Clip
 from src.data.meshes import Mesh, read_obj
-from src.data.objects import PartMeshes
-from src.data.rotations import aa_to_quat
+from src.data.objects import Inertial, PartMeshes
+from src.data.rotations import aa_to_quat, rpy_to_mat
 from src.data.sequence import SIDES, HandTrack, SourceSequence, check_lengths, checked, normalised
 from src.errors import StageError
 
@@ -62,15 +67,68 @@ def _part_index(p: Path) -> int:
     return int(m.group(1)) if m else -1
 
 
+def _floats(el: ElementTree.Element | None, key: str, n: int, path: Path, where: str) -> np.ndarray:
+    """`n` numbers of attribute `key` of `el` (0 when the element or attribute is absent: URDF's default)."""
+    text = el.get(key) if el is not None else None
+    if text is None:
+        return np.zeros(n)
+    try:
+        values = np.array([float(x) for x in text.split()])
+    except ValueError:
+        values = np.array([])
+    if values.shape != (n,) or not np.isfinite(values).all():
+        raise StageError(f"{path}: {where} {key}='{text}' is not {n} finite numbers")
+    return values
+
+
+def read_decomp_urdf(path: Path) -> tuple[dict[str, Inertial], tuple[float, float]]:
+    """The parts' mass properties (centre of mass and inertia in the part frame, canonical axes) and the
+    hinge's (lower, upper) range from DexMachina's decomp URDF."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except (ElementTree.ParseError, OSError) as e:
+        raise StageError(f"{path}: not a readable URDF ({e})") from None
+    inertials = {}
+    for part in ("bottom", "top"):
+        link = root.find(f"link[@name='{part}']")
+        ine = link.find("inertial") if link is not None else None
+        mass = ine.find("mass") if ine is not None else None
+        if mass is None:
+            raise StageError(f"{path}: link '{part}' has no <inertial> with a <mass>")
+        (m,) = _floats(mass, "value", 1, path, f"link '{part}' mass")
+        if m <= 0:
+            raise StageError(f"{path}: link '{part}' mass {m} is not positive")
+        origin, tensor = ine.find("origin"), ine.find("inertia")
+        if tensor is None:
+            raise StageError(f"{path}: link '{part}' has no <inertia>")
+        keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+        xx, xy, xz, yy, yz, zz = (_floats(tensor, k, 1, path, f"link '{part}' inertia")[0] for k in keys)
+        rot = rpy_to_mat(_floats(origin, "rpy", 3, path, f"link '{part}' inertial origin"))
+        local = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        com = _floats(origin, "xyz", 3, path, f"link '{part}' inertial origin")
+        inertials[part] = Inertial(float(m), com, rot @ local @ rot.T)
+    limit = root.find("joint[@type='revolute']/limit")
+    if limit is None:
+        raise StageError(f"{path}: no revolute joint with a <limit> (the hinge)")
+    lo, hi = (float(_floats(limit, k, 1, path, "hinge limit")[0]) for k in ("lower", "upper"))
+    if not lo < hi:
+        raise StageError(f"{path}: hinge limit lower={lo} is not below upper={hi}")
+    return inertials, (lo, hi)
+
+
 def load_template(folder: Path, name: str) -> PartMeshes:
     paths = {part: folder / PART_MESH.format(part=part) for part in ("bottom", "top")}
     meshes = {part: read_obj(p) for part, p in paths.items()}
+    urdf = folder / "decomp" / f"{name}_decomp.urdf"
+    inertials, limits = read_decomp_urdf(urdf) if urdf.is_file() else (None, None)
     return PartMeshes(
         name,
         meshes["bottom"],
         meshes["top"],
         convex=_decomposition(folder),
-        source=tuple(str(p) for p in paths.values()),
+        source=tuple(str(p) for p in paths.values()) + ((str(urdf),) if inertials else ()),
+        inertials=inertials,
+        hinge_limits=limits,
     )
 
 

@@ -7,9 +7,11 @@ The model (object.xml) follows the contract the scene builder attaches with MjSp
     collision geoms `<part>_hull<i>`: convex hulls from CoACD (or the source's own convex parts),
         contype 1 conaffinity 7 (collision bits: 1 object, 2 hands, 4 support/floor), group 3
     visual geom `<part>_visual`: the part mesh, contype 0 conaffinity 0 group 2, no mass
-Masses and inertias are computed here from `data.density` (trimesh, on the closed part surface, else on
-the hulls) and written as explicit <inertial> elements, so the numbers are known without compiling and do
-not depend on how MuJoCo treats overlapping hulls. Mesh files sit next to object.xml (relative paths).
+Masses and inertias are the source's own where it has them and `data.object.masses` is `source`
+(DexMachina's decomp URDF; the synthetic objects' part masses), else computed here from
+`data.object.density` (trimesh, on the closed part surface, else on the hulls). Either way they are written
+as explicit <inertial> elements, so the numbers are known without compiling and do not depend on how
+MuJoCo treats overlapping hulls. Mesh files sit next to object.xml (relative paths).
 
 CoACD is slow, so each decomposition is cached in `<cache>/coacd/<sha256 of mesh + parameters>.npz`; a
 whole asset folder is keyed by a hash of its meshes and parameters and reused when present. A cached entry
@@ -63,6 +65,12 @@ class PartMeshes:
     top: Mesh
     convex: dict[str, list[Mesh]] | None = None
     source: tuple[str, ...] = ()
+    # the source's own physics, used where `data.object.masses` / `hinge_limits` say `source`: each part's
+    # mass, centre of mass and inertia (DexMachina's decomp URDF), or only the part masses (kg; the synthetic
+    # objects: inertias from the meshes, scaled), and the hinge's range (rad)
+    inertials: dict[str, Inertial] | None = None
+    masses: tuple[float, float] | None = None
+    hinge_limits: tuple[float, float] | None = None
 
     def part(self, name: str) -> Mesh:
         return self.bottom if name == "bottom" else self.top
@@ -97,14 +105,26 @@ def asset_key(parts: PartMeshes, hinge_range: tuple[float, float], params: Objec
         "top": parts.top.digest(),
         "convex": {k: _mesh_digest(v) for k, v in (parts.convex or {}).items()},
         "hinge_range": [round(float(x), 6) for x in hinge_range],
-        "params": {  # flat and with float physics, as before the settings were typed: cached models stay current
-            **{k: float(v) for k, v in dataclasses.asdict(params.physics).items()},
+        "params": {  # flat and with float physics, as before the settings were typed
+            **{k: v if isinstance(v, str) else float(v) for k, v in dataclasses.asdict(params.physics).items()},
             "surface_points": params.surface_points,
             "seed": params.seed,
             "coacd": dataclasses.asdict(params.coacd),
         },
+        "own_masses": _own_masses_payload(parts, params),
     }
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()[:16]
+
+
+def _own_masses_payload(parts: PartMeshes, params: ObjectParams) -> Any:
+    if params.physics.masses != "source":
+        return None
+    if parts.inertials:
+        return {
+            p: [round(i.mass, 9), *np.round(i.com, 9).tolist(), *np.round(i.inertia, 12).ravel().tolist()]
+            for p, i in parts.inertials.items()
+        }
+    return [round(float(m), 9) for m in parts.masses] if parts.masses else None
 
 
 # --------------------------------------------------------------------------------------------- CoACD cache
@@ -319,16 +339,30 @@ def _hulls_for(parts: PartMeshes, part: str, params: ObjectParams, cache_dir: Pa
     return hulls[: params.coacd.max_convex_hull]
 
 
+def part_inertials(parts: PartMeshes, hulls: dict[str, list[Mesh]], params: ObjectParams) -> dict[str, Inertial]:
+    """Each part's mass properties: the source's own (`data.object.masses: source`: a URDF's inertials, or
+    the meshes' inertias scaled to the source's part masses), else from the meshes at `density`."""
+    own = params.physics.masses == "source"
+    if own and parts.inertials:
+        return dict(parts.inertials)
+    out = {}
+    for i, p in enumerate(PART_NAMES):
+        try:
+            ine = part_inertial(parts.part(p), hulls[p], params.physics.density, params.physics.min_part_mass)
+        except ValueError as e:
+            raise StageError(f"object '{parts.name}': mass of the {p} part: {e} ({', '.join(parts.source)})") from None
+        if own and parts.masses:
+            m = float(parts.masses[i])
+            ine = Inertial(m, ine.com, ine.inertia * (m / ine.mass))
+        out[p] = ine
+    return out
+
+
 def _write_folder(
     folder: Path, parts: PartMeshes, hinge_range: tuple[float, float], params: ObjectParams, cache_dir: Path, key: str
 ) -> None:
     hulls = {p: _hulls_for(parts, p, params, cache_dir) for p in PART_NAMES}
-    inertials = {}
-    for p in PART_NAMES:
-        try:
-            inertials[p] = part_inertial(parts.part(p), hulls[p], params.physics.density, params.physics.min_part_mass)
-        except ValueError as e:
-            raise StageError(f"object '{parts.name}': mass of the {p} part: {e} ({', '.join(parts.source)})") from None
+    inertials = part_inertials(parts, hulls, params)
     for p in PART_NAMES:
         for i, h in enumerate(hulls[p]):
             write_obj(folder / f"{p}_hull{i}.obj", h)

@@ -27,6 +27,7 @@ from src.data.sequence import SIDES, SourceSequence, hinge_range, resample, slic
 from src.data.settings import DataSettings
 from src.data.synthetic import FPS as SYNTHETIC_FPS
 from src.data.synthetic import ensure_synthetic, synthetic_info, synthetic_key
+from src.data.synthetic.objects import MASSES as SYNTHETIC_MASSES
 from src.errors import StageError
 
 log = logging.getLogger("data.prepare")
@@ -132,7 +133,9 @@ def open_source(data: DataSettings, clip: Clip, fmt: str, cache: Path) -> Source
             layout = arctic.find_layout(folder)
             seq = arctic.read(arctic.locate(layout, clip, "arctic_processed", None), clip, "arctic_processed")
             info = synthetic_info(folder)
-            return SourceSequence(**{**seq.__dict__, "source": "synthetic", "fps": SYNTHETIC_FPS, "meta": info})
+            parts = dataclasses.replace(seq.parts, masses=SYNTHETIC_MASSES[clip.obj])  # ARCTIC-like part masses
+            fields = {**seq.__dict__, "source": "synthetic", "fps": SYNTHETIC_FPS, "meta": info, "parts": parts}
+            return SourceSequence(**fields)
 
         return Source(fmt, {"synthetic": synthetic_key(clip.obj, seed, syn_cfg)}, read_synthetic)
     root = _root(data)
@@ -212,6 +215,8 @@ def build_demo(
     clip, source = req.clip, req.source
     full = source.read()
     limits = hinge_range(full.obj_hinge, data.hinge_margin)
+    if data.object.hinge_limits == "source" and full.parts.hinge_limits is not None:
+        limits = full.parts.hinge_limits  # the source's URDF range (the reference's)
     seq = slice_clip(full, clip)
     source_fps = seq.fps
     if data.playback == "realtime":

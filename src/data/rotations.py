@@ -59,6 +59,11 @@ def aa_to_mat(aa: np.ndarray) -> np.ndarray:
     return Rotation.from_rotvec(aa.reshape(-1, 3)).as_matrix().reshape(*aa.shape[:-1], 3, 3)
 
 
+def rpy_to_mat(rpy: np.ndarray) -> np.ndarray:
+    """URDF roll, pitch, yaw (rad; about the fixed x, y, z axes in turn) -> rotation matrix (3, 3)."""
+    return Rotation.from_euler("xyz", np.asarray(rpy, dtype=np.float64)).as_matrix()
+
+
 def mat_to_aa(m: np.ndarray) -> np.ndarray:
     """Rotation matrices (..., 3, 3) -> axis-angle (..., 3)."""
     m = np.asarray(m, dtype=np.float64)

@@ -30,6 +30,10 @@ class CoacdParams:
         return {**kw, "decimate": True}
 
 
+OBJECT_MASSES = ("source", "density")  # data.object.masses (src/data/objects.py)
+HINGE_LIMITS = ("source", "clip")  # data.object.hinge_limits (src/data/pipeline.py)
+
+
 @dataclass(frozen=True)
 class ObjectPhysics:
     """`data.object`: physics of a generated object model."""
@@ -39,6 +43,8 @@ class ObjectPhysics:
     friction: float
     hinge_damping: float  # N m s / rad
     hinge_armature: float  # kg m^2
+    masses: str  # source: the source's own masses and inertias where it has them | density: from `density`
+    hinge_limits: str  # source: the source's own hinge range where it has one | clip: the clip's +- margin
 
 
 @dataclass(frozen=True)

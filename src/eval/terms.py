@@ -7,8 +7,10 @@ off so that every world plays the whole clip, and each step's terms are averaged
 imitation, BC and contact as the training log writes them (unweighted); the (hand, part, link) contact slots
 that the demonstration, the replay and both have; `gap_mm`, the median distance between the replayed link and
 the object part over the demonstration's contact slots (mj_geomDistance; the mean over the worlds whose
-episode goes on); the object's position error; and the running mean of the task reward that the early reset
-compares with `env.terminations.early_task`. The last lines compare the weighted means with the curriculum's
+episode goes on); the object's position error; the running mean of the task reward that the early reset
+compares with `env.terminations.early_task`; and how far the object has risen above where it started
+(`rise_mm`) against the demonstration's rise at that frame (`demo_rise_mm`): the summary's lift line gives the
+highest rise as a share of the demonstration's. The last lines compare the weighted means with the curriculum's
 decay thresholds: a gate the replay itself stays under is one the policy must learn to pass. The last line
 printed is the CSV of the steps, in `<paths.outputs>/terms/`.
 
@@ -52,7 +54,18 @@ from src.rl.env import BimanualEnv
 log = logging.getLogger("terms")
 WORLDS = 4
 Policy = Callable[[torch.Tensor], torch.Tensor]  # observations (B, O) -> actions (B, A)
-COLUMNS = ("step", *TERMS, "slots_demo", "slots_replay", "slots_both", "gap_mm", "err_pos", "running_task")
+COLUMNS = (
+    "step",
+    *TERMS,
+    "slots_demo",
+    "slots_replay",
+    "slots_both",
+    "gap_mm",
+    "err_pos",
+    "running_task",
+    "rise_mm",
+    "demo_rise_mm",
+)
 
 
 def slot_geoms(model: mujoco.MjModel, contacts: torch.Tensor) -> list[tuple[tuple[int, ...], list[int], list[int]]]:
@@ -141,6 +154,8 @@ def replay_terms(
             gap_mm=_gap(env, model, data, slots, demo.cpu().numpy(), on.nonzero().flatten().tolist()),
             err_pos=info["err_pos"][on].mean().item(),
             running_task=(env.ep_sums[:, 0] / env.steps.clamp(min=1))[on].mean().item(),
+            rise_mm=1000.0 * (s.obj[on, 2] - env.task.obj[0, 2]).mean().item(),
+            demo_rise_mm=1000.0 * (env.task.obj[env.t.clamp(max=env.T - 1)[on], 2] - env.task.obj[0, 2]).mean().item(),
         )
         rows.append(row)
         new = done & on
@@ -174,6 +189,7 @@ def summary(r: Replay, what: str) -> None:
         print("  ".join(f"{row[c]:12.4f}" for c in COLUMNS))
     means = {c: float(np.nanmean([row[c] for row in rows])) for c in COLUMNS}  # gap_mm: steps with demo contact
     print("mean " + "  ".join(f"{c}={means[c]:.4f}" for c in COLUMNS[1:]))
+    print(lift_line(rows))
     ended = ", ".join(f"{k} {n}" for k, n in r.ends.items() if n) or "none"
     print(f"episodes: {len(r.length)}, {r.length.mean().item():.1f} steps on average; ended early by: {ended}")
     if r.curriculum is not None:
@@ -184,6 +200,13 @@ def summary(r: Replay, what: str) -> None:
             verdict = "passes" if got >= need else f"stays under it ({need / max(got, 1e-12):.1f}x short)"
             unit = "mean episode length" if k == "length" else "weighted mean a step"
             print(f"gate {k}: {unit} {got:.4f} against the threshold {need}: {what} {verdict}")
+
+
+def lift_line(rows: list[dict[str, float]]) -> str:
+    """'lift: the object rose at most 27.0 mm, 23 % of the demonstration's 115.0 mm' (over the steps)."""
+    rise, demo = max(row["rise_mm"] for row in rows), max(row["demo_rise_mm"] for row in rows)
+    share = f"{100.0 * rise / demo:.0f} % of" if demo > 1.0 else "against"
+    return f"lift: the object rose at most {rise:.1f} mm, {share} the demonstration's {demo:.1f} mm"
 
 
 def write_rows(path: Path, rows: list[dict[str, float]]) -> Path:

@@ -1,7 +1,9 @@
 """Policy actions in [-1, 1] -> PD targets of the independent joints (paper appendix "Hybrid Action Outputs").
 
 Modes (one per action dimension group: wrist translation, wrist rotation, fingers):
-    hybrid      wrist = q_ref + s_T a (translation) / q_ref + s_R a (rotation); fingers absolute in their limits
+    hybrid      wrist = q_ref + s_T a (translation) / q_ref + s_R a (rotation), within the clip's wrist range +-
+                the margin (`wrist_limits: clip`, the reference) or the joint limits (`joint`); fingers
+                absolute in their limits
     absolute    every joint absolute: lower + (upper - lower)(a + 1)/2, wrist limits = the clip's range + margin
     residual    q_ref + a (upper - q_ref) for a >= 0, q_ref + a (q_ref - lower) for a < 0, wide wrist limits
     kinematic   the action is ignored: targets = q_ref (the kinematic-retargeting baseline)
@@ -15,7 +17,7 @@ from dataclasses import dataclass
 
 import torch
 
-from src.rl.settings import ACTION_MODES
+from src.rl.settings import ACTION_MODES, WRIST_LIMITS
 from src.sim.handmodel import HandModel
 
 
@@ -28,6 +30,8 @@ class ActionMap:
     wide_upper: torch.Tensor  # (2, A)
     scale: torch.Tensor  # (2, A) residual scale per joint (hybrid): s_T, s_R on the wrist, 0 on fingers
     finger: torch.Tensor  # (2, A) bool
+    hybrid_lower: torch.Tensor  # (2, A) the hybrid targets' clamp: the wide limits or the joint limits
+    hybrid_upper: torch.Tensor  # (2, A)
 
     @classmethod
     def build(
@@ -38,10 +42,13 @@ class ActionMap:
         trans_scale: float,
         rot_scale: float,
         margin: tuple[float, float],
+        wrist_limits: str = "clip",
     ) -> ActionMap:
         """q_ref_act (T, 2, A) gives the clip's wrist range for the wide limits."""
         if mode not in ACTION_MODES:
             raise ValueError(f"env.actions.mode '{mode}' is not one of {', '.join(ACTION_MODES)}")
+        if wrist_limits not in WRIST_LIMITS:
+            raise ValueError(f"env.actions.wrist_limits '{wrist_limits}' is not one of {', '.join(WRIST_LIMITS)}")
         dev = q_ref_act.device
         t = lambda x: torch.as_tensor(x, dtype=torch.float32, device=dev)  # noqa: E731
         lower = torch.stack([t(sm.act_lower) for sm in hand.sides])
@@ -55,7 +62,18 @@ class ActionMap:
         lo_clip, hi_clip = q_ref_act.amin(0) - pad, q_ref_act.amax(0) + pad
         wide_lower = torch.where(kind == 0, lower, torch.maximum(lower, lo_clip))
         wide_upper = torch.where(kind == 0, upper, torch.minimum(upper, hi_clip))
-        return cls(mode, lower, upper, wide_lower, wide_upper, scale, kind == 0)
+        clip = wrist_limits == "clip"
+        return cls(
+            mode,
+            lower,
+            upper,
+            wide_lower,
+            wide_upper,
+            scale,
+            kind == 0,
+            wide_lower if clip else lower,
+            wide_upper if clip else upper,
+        )
 
     def targets(self, action: torch.Tensor, q_ref: torch.Tensor) -> torch.Tensor:
         """action (B, 2, A) in [-1, 1], q_ref (B, 2, A) -> PD targets (B, 2, A)."""
@@ -64,7 +82,8 @@ class ActionMap:
             out = q_ref
         elif self.mode == "hybrid":
             absolute = self.lower + (self.upper - self.lower) * (a + 1.0) * 0.5
-            out = torch.where(self.finger, absolute, q_ref + self.scale * a)
+            wrist = torch.minimum(torch.maximum(q_ref + self.scale * a, self.hybrid_lower), self.hybrid_upper)
+            out = torch.where(self.finger, absolute, wrist)
         elif self.mode == "absolute":
             out = self.wide_lower + (self.wide_upper - self.wide_lower) * (a + 1.0) * 0.5
         else:  # residual

@@ -25,7 +25,7 @@ from src.rl import observations as O
 from src.rl import rewards as R
 from src.rl.actions import ActionMap
 from src.rl.conditions import Conditions
-from src.rl.settings import ObsScales, RewardConfig, TerminationConfig
+from src.rl.settings import DISTANCE_LINKS, ObsScales, RewardConfig, TerminationConfig
 from src.rl.task import TaskData
 from src.sim.backends.base import SimBackend
 from src.sim.handmodel import HandModel
@@ -64,7 +64,6 @@ class BimanualEnv:
     scales: ObsScales
     controller: str  # the virtual object controller: pd (the reference's) | weld (legacy)
     weld_impedance: float  # weld only
-    tip_index: tuple[tuple[int, ...], tuple[int, ...]] | None = None  # keypoint indices of the fingertips
 
     def __post_init__(self) -> None:
         b, dev = self.backend, self.backend.device
@@ -92,10 +91,13 @@ class BimanualEnv:
         hi = [torch.as_tensor(sm.upper, dtype=torch.float32) for sm in self.hand.sides]
         self._lower, self._upper = torch.stack(lo).to(dev), torch.stack(hi).to(dev)
         self._bc_span = (self.actions.wide_upper - self.actions.wide_lower).flatten()  # (2A,) train-time ranges
-        tips = self.tip_index or tuple(
-            tuple(sm.keypoint_sites.index(s) for s in sm.tip_sites) for sm in self.hand.sides
-        )
-        self._tips = torch.as_tensor(tips, device=dev)  # (2, nt)
+        links = self.scales.distance_links
+        if links not in DISTANCE_LINKS:
+            raise ValueError(f"env.observations.distance_links '{links}' is not one of {', '.join(DISTANCE_LINKS)}")
+        # the keypoints whose distance to each part is observed: all of them, or the fingertips
+        sites = lambda sm: sm.tip_sites if links == "tips" else sm.keypoint_sites  # noqa: E731
+        near = [tuple(sm.keypoint_sites.index(s) for s in sites(sm)) for sm in self.hand.sides]
+        self._near = torch.as_tensor(near, device=dev)  # (2, nd)
         self._init_qpos = self._initial_qpos()
         self.reset(torch.ones(B, dtype=torch.bool, device=dev))
         self.act_dim = 2 * self.actions.lower.shape[1]
@@ -225,9 +227,7 @@ class BimanualEnv:
         terms["force"] = R.force_penalty(s.contact_force.flatten(1), c.force_threshold)
         w = c.weights
         terms["reward"] = (
-            sum(w.get(k, 0.0) * terms[k] for k in REWARD_TERMS)
-            - w.get("action", 0.0) * terms["action"]
-            - w.get("force", 0.0) * terms["force"]
+            sum(getattr(w, k) * terms[k] for k in REWARD_TERMS) - w.action * terms["action"] - w.force * terms["force"]
         )
         return terms
 
@@ -263,7 +263,7 @@ class BimanualEnv:
         nonfinite = ~torch.isfinite(terms["reward"])
         reward = torch.where(unstable | nonfinite, -1.0, terms["reward"])
         w = self.rewards.weights
-        weighted = torch.stack([w.get(k, 0.0) * terms[k] for k in REWARD_TERMS], dim=-1)
+        weighted = torch.stack([getattr(w, k) * terms[k] for k in REWARD_TERMS], dim=-1)
         self.ep_sums += torch.where(torch.isfinite(weighted), weighted, 0.0)
         why = self.terminated(s, terms, unstable)
         why["unstable"] = why["unstable"] | nonfinite
@@ -290,14 +290,14 @@ class BimanualEnv:
         s = s or self.read()
         t = self.t.clamp(max=self.T - 1)
         nxt = (self.t + 1).clamp(max=self.T - 1)
-        tips = torch.stack([s.keypoints[:, i, self._tips[i]] for i in range(2)], dim=1)  # (B, 2, nt, 3)
+        near = torch.stack([s.keypoints[:, i, self._near[i]] for i in range(2)], dim=1)  # (B, 2, nd, 3)
         parts = [
             O.hand_terms(
                 s.q, s.qd, s.q_act, self.targets, self._lower, self._upper, s.keypoints, s.wrist, s.obj, self.scales
             ),
             O.object_terms(s.obj, s.obj_vel, self.task.obj[nxt], self.scales),
             (2.0 * t.float() / max(1, self.T - 1) - 1.0)[:, None],
-            O.tip_distances(tips, s.obj, self.task.probe_points),
+            O.surface_distances(near, s.obj, self.task.probe_points),
             (s.contact_force * self.scales.force).flatten(1),
         ]
         return O.finalize(parts, self.scales.clip)

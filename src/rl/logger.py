@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from src.progress import clock, eta
+from src.rl.settings import CsvLoggerSettings, WandbLoggerSettings
 
 COLUMNS = (
     "iteration",
@@ -74,9 +75,9 @@ COLUMNS = (
 
 
 class Logger:
-    def __init__(self, run_dir: Path, cfg: Any, resume_from: int | None = None):
+    def __init__(self, run_dir: Path, cfg: CsvLoggerSettings | WandbLoggerSettings, resume_from: int | None = None):
         self.path = run_dir / "log.csv"
-        self.print_every = int(cfg.get("print_every", 1))
+        self.print_every = cfg.print_every
         self.total: int | None = None
         self.budget_s: float | None = None
         self._times: list[float] = []  # seconds per iteration in this process
@@ -126,13 +127,16 @@ class Logger:
             print(progress_line(row, self._budget_part(row)), file=sys.stderr, flush=True)
 
     def _budget_part(self, row: dict[str, Any]) -> str | None:
-        """'it 12/1000 | 0:41 elapsed | ETA 9:19' (None without a budget)."""
+        """'it 12/1000 | 0:41 elapsed | ETA 9:19' (None without a budget); 'ETA 2:00 (rl.max_minutes)' when the
+        wall-clock cap ends the run before its epochs do."""
         if self.total is None:
             return None
         wall = float(row.get("wall_s") or 0.0)
         rate = sum(self._times) / len(self._times) if self._times else None
+        epochs = eta(int(row["iteration"]), self.total, wall, rate)
         left = eta(int(row["iteration"]), self.total, wall, rate, self.budget_s)
-        return f"it {row['iteration']}/{self.total} | {clock(wall)} elapsed | ETA {clock(left)}"
+        capped = " (rl.max_minutes)" if left < epochs else ""
+        return f"it {row['iteration']}/{self.total} | {clock(wall)} elapsed | ETA {clock(left)}{capped}"
 
     def close(self) -> None:
         self._file.close()

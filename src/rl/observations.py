@@ -12,7 +12,8 @@ Order and normalisation (the policy also normalises with running statistics, src
     error           to the next demo frame: position (3), rotation vector (3), hinge (1)
     velocity        angular (body frame) * ang_vel_scale (3), linear * lin_vel_scale (3), hinge rate (1)
   phase             2 t / T - 1                                                 (1)
-  tip distances     nearest object-surface distance of each fingertip, per part  (2 * tips * N)   m
+  distances         nearest object-surface distance of each keypoint (`distance_links: keypoints`, the
+                    reference's) or fingertip (`tips`), per part                  (2 * nd * N)   m
   contact forces    |F| * force_scale per (hand, part, link)                     (2 * N * K)
 Non-finite values become 0 and everything is clipped to +-clip.
 """
@@ -83,21 +84,21 @@ def object_terms(obj: torch.Tensor, obj_vel: torch.Tensor, target: torch.Tensor,
     )
 
 
-def tip_distances(tips: torch.Tensor, obj: torch.Tensor, probes: torch.Tensor) -> torch.Tensor:
-    """tips (B, 2, nt, 3) world, obj (B, 8), probes (N, Pp, 3) canonical -> (B, 2 * nt * N) distances.
+def surface_distances(points: torch.Tensor, obj: torch.Tensor, probes: torch.Tensor) -> torch.Tensor:
+    """points (B, 2, nd, 3) world, obj (B, 8), probes (N, Pp, 3) canonical -> (B, 2 * nd * N) distances.
 
-    The few tips are moved into each part's frame (not the many probe points into the world), so each
+    The few points are moved into each part's frame (not the many probe points into the world), so each
     part is one matrix product against its fixed probes: |a - b|^2 = |a|^2 + |b|^2 - 2 a.b. That is 4-5x
     faster than a batched cdist on the CPU, and accurate to about 1e-3 mm at these scales.
     """
     B = obj.shape[0]
-    local = to_object_frame(tips, obj).flatten(1, 2)  # (B, 2 nt, 3) base frame
+    local = to_object_frame(points, obj).flatten(1, 2)  # (B, 2 nd, 3) base frame
     q_top = quat.about_axis(HINGE_AXIS, obj[:, 7])  # (B, 4) top part in the base frame
-    in_top = quat.rotate(quat.conj(q_top)[:, None], local)  # (B, 2 nt, 3) top part frame
+    in_top = quat.rotate(quat.conj(q_top)[:, None], local)  # (B, 2 nd, 3) top part frame
     out = []
     for pts, part in ((local, probes[0]), (in_top, probes[1])):
-        flat = pts.reshape(-1, 3)  # (B 2nt, 3)
-        d2 = torch.addmm(part.square().sum(-1), flat, part.T, alpha=-2.0)  # (B 2nt, Pp) without |a|^2
+        flat = pts.reshape(-1, 3)  # (B 2nd, 3)
+        d2 = torch.addmm(part.square().sum(-1), flat, part.T, alpha=-2.0)  # (B 2nd, Pp) without |a|^2
         d2 = d2.amin(dim=-1) + flat.square().sum(-1)
         out.append(d2.clamp_min(0.0).sqrt().view(B, -1))
     return torch.stack(out, dim=-1).flatten(1)

@@ -14,6 +14,8 @@ CURRICULUM_TYPES = ("none", "virtual_controller", "maniptrans")  # method.curric
 BEST_BY = ("task", "eval")  # rl.best_by: what picks best.pt (src/app/training.py)
 CAPTURE = ("auto", "on", "off")  # rl.capture: the rollout as a CUDA graph (src/rl/graphed.py)
 ADVANTAGE_NORMS = ("batch", "minibatch")  # rl.ppo.advantage_norm (src/rl/loss.py)
+DISTANCE_LINKS = ("keypoints", "tips")  # env.observations.distance_links (src/rl/observations.py)
+WRIST_LIMITS = ("clip", "joint")  # env.actions.wrist_limits: the hybrid wrist target's clamp (src/rl/actions.py)
 
 
 @dataclass(frozen=True)
@@ -24,24 +26,39 @@ class ActionSettings:
     wrist_trans_scale: float  # m per unit action
     wrist_rot_scale: float  # rad per unit action
     wide_margin: tuple[float, float]  # m, rad around the clip's wrist range
+    wrist_limits: str  # clip | joint: the hybrid wrist target within the clip's range +- wide_margin, or the joints'
 
 
 @dataclass(frozen=True)
 class ObsScales:
-    """`env.observations`: scales of the observation terms, and the clip of the scaled values."""
+    """`env.observations`: scales of the observation terms, the clip of the scaled values, and which of the
+    hands' keypoints observe their distance to the object's parts."""
 
     qvel: float
     ang_vel: float
     lin_vel: float
     force: float
     clip: float
+    distance_links: str  # keypoints: every keypoint (a site per collision link, the tips) | tips
+
+
+@dataclass(frozen=True)
+class RewardWeights:
+    """`env.rewards.weights`: each term's weight (the action and force penalties subtract)."""
+
+    task: float
+    imitation: float
+    bc: float
+    contact: float
+    action: float
+    force: float
 
 
 @dataclass(frozen=True)
 class RewardConfig:
     """`env.rewards`."""
 
-    weights: dict[str, float]  # task, imitation, bc, contact, action, force
+    weights: RewardWeights
     task_betas: tuple[float, float, float]  # position [1/m], rotation [1/rad], hinge [1/rad^2]
     imitation_beta: float  # keypoints [1/m]
     wrist_betas: tuple[float, float]  # wrist rotation [1/rad], position [1/m]
@@ -139,6 +156,27 @@ class EnvSettings:
     probe_points: int  # object surface points per part for fingertip distances
     stagger: bool  # start every world at a random frame once
     virtual_controller: ControllerSettings
+
+
+@dataclass(frozen=True)
+class CsvLoggerSettings:
+    """`logger=csv`: the CSV of every epoch and the progress line."""
+
+    name: str
+    print_every: int  # epochs between progress lines
+
+
+@dataclass(frozen=True)
+class WandbLoggerSettings:
+    """`logger=wandb`: the CSV, and Weights & Biases."""
+
+    name: str
+    print_every: int
+    project: str
+    mode: str  # offline | online | disabled (wandb.init's)
+
+
+LOGGERS = {"csv": CsvLoggerSettings, "wandb": WandbLoggerSettings}
 
 
 @dataclass(frozen=True)

@@ -35,14 +35,30 @@ def main(cfg: DictConfig) -> Path | None:
         print(job_line(cfg), flush=True)
         return None
     run_dir = Path(cfg.run.dir)
-    with RunLock(run_dir):  # taken before the training code loads, so a second process is refused at once
-        from src.app.training import train
+    fresh = not run_dir.exists()
+    try:
+        with RunLock(run_dir):  # taken before the training code loads, so a second process is refused at once
+            from src.app.training import train
 
-        train(cfg, run_dir)
+            train(cfg, run_dir)
+    except BaseException:
+        if fresh:
+            _remove_if_empty(run_dir)
+        raise
     print(
         f"checkpoints: {run_dir}/best.pt, {run_dir}/last.pt; log: {run_dir}/log.csv; eval: {run_dir}/eval/", flush=True
     )
     return run_dir
+
+
+def _remove_if_empty(run_dir: Path) -> None:
+    """A run that failed before it trained anything (a rejected clip, a crash while building) leaves no
+    directory holding only its config."""
+    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {"config.yaml", "overrides.yaml"}:
+        for p in run_dir.iterdir():
+            p.unlink()
+        run_dir.rmdir()
+        log.info("%s removed: nothing was trained", run_dir)
 
 
 if __name__ == "__main__":

@@ -7,10 +7,16 @@ Built with MuJoCo's `MjSpec`, so every name stays addressable: the left hand is 
 The robot wrist joints are in world coordinates (their zero is the world origin), so hands are attached
 at the origin; the object is attached at `scene.object_pos` (its free joint's initial position).
 
-Collision bits (project-wide): 1 object, 2 hands, 4 floor and support. By default hand geoms collide with
-the object only. `collision.hand_self` and `collision.hand_hand` switch on contacts inside a hand and
-between the hands with scene-internal bits (8/16 per hand for self contact, 32/64 across hands), plus
-<exclude> pairs for links at most two joints apart (adjacent links, palm and proximal phalanges).
+Collision bits (project-wide): 1 object, 2 hands, 4 floor and support. Hand geoms always collide with the
+object. `collision.hand_self` and `collision.hand_hand` add contacts inside a hand and between the hands
+with scene-internal bits (8/16 per hand for self contact, 32/64 across hands), plus <exclude> pairs for
+links at most two joints apart (adjacent links, palm and proximal phalanges); `collision.hand_world` adds
+the floor and the support (all three on: the reference's scene).
+
+The hands' position servos get the hand config's gains (`hand.gains.<group>`: kp, kv, force limit), so an
+override reaches the physics; the built MJCF holds the same values by default. Every hand DoF gets
+`scene.hand_armature` and `scene.hand_damping` (the reference's simulator ignores the
+URDF's dynamics and sets 0.1 and 1.0); null keeps the hand model's own.
 """
 
 from __future__ import annotations
@@ -19,9 +25,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from src.errors import StageError
-from src.sim.handmodel import HandModel, SideModel
+from src.sim.handmodel import Gain, HandModel, SideModel
 from src.sim.settings import CONES, INTEGRATORS, SOLVERS, SimSettings
 
 OBJECT = 1
@@ -75,7 +82,7 @@ def _set_options(spec: mujoco.MjSpec, o: SimSettings) -> None:
     spec.option.ls_iterations = o.ls_iterations
 
 
-def _add_world(spec: mujoco.MjSpec, o: SimSettings) -> None:
+def _add_world(spec: mujoco.MjSpec, o: SimSettings, obj: str | None) -> None:
     world = spec.worldbody
     if o.scene.floor:
         world.add_geom(
@@ -88,7 +95,7 @@ def _add_world(spec: mujoco.MjSpec, o: SimSettings) -> None:
         )
     sup = o.scene.support
     if sup.enabled:
-        sx, sy, sz = sup.size
+        sx, sy, sz = sup.size_for(obj)
         world.add_geom(
             name="support",
             type=mujoco.mjtGeom.mjGEOM_BOX,
@@ -116,6 +123,8 @@ def _load_child(path: Path, parent: mujoco.MjSpec) -> mujoco.MjSpec:
 
 def _collision_bits(side: str, o: SimSettings) -> tuple[int, int]:
     contype, conaffinity = HAND, OBJECT
+    if o.collision.hand_world:
+        conaffinity |= WORLD
     if o.collision.hand_self:
         contype |= SELF_BIT[side]
         conaffinity |= SELF_BIT[side]
@@ -149,14 +158,38 @@ def _joint_distance_pairs(spec: mujoco.MjSpec, bodies: list[str], max_joints: in
     return pairs
 
 
-def _attach_hand(spec: mujoco.MjSpec, side: SideModel, o: SimSettings) -> None:
+def _set_damping(joint: mujoco.MjsJoint, damping: float) -> None:
+    """Linear joint damping (MuJoCo 4.2's spec holds polynomial coefficients: the others become 0)."""
+    current = np.atleast_1d(np.asarray(joint.damping, dtype=np.float64))
+    joint.damping = np.r_[damping, np.zeros(current.size - 1)] if current.size > 1 else damping
+
+
+def _set_gains(spec: mujoco.MjSpec, side: SideModel, gains: dict[str, Gain], prefix: str) -> None:
+    """The hand config's servo gains (`hand.gains.<group>`) on the side's position actuators: what the
+    built model holds by default, and an override of them reaches the physics."""
+    for name, group in zip(side.actuators, side.groups, strict=True):
+        act, g = spec.actuator(prefix + name), gains[group]
+        act.gainprm[0] = g.kp
+        act.biasprm[1], act.biasprm[2] = -g.kp, -g.kv
+        act.forcerange = [-g.force, g.force]
+        act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+
+
+def _attach_hand(spec: mujoco.MjSpec, side: SideModel, gains: dict[str, Gain], o: SimSettings) -> None:
     child = _load_child(side.mjcf, spec)
     prefix = Scene.prefix(side.side)
     spec.attach(child, prefix=prefix, frame=spec.worldbody.add_frame())
+    _set_gains(spec, side, gains, prefix)
     contype, conaffinity = _collision_bits(side.side, o)
     for body in spec.bodies:
         if body.name.startswith(prefix):
             body.gravcomp = o.scene.hand_gravcomp
+    for joint in spec.joints:
+        if joint.name.startswith(prefix):
+            if o.scene.hand_armature is not None:
+                joint.armature = o.scene.hand_armature
+            if o.scene.hand_damping is not None:
+                _set_damping(joint, o.scene.hand_damping)
     for geom in spec.geoms:
         if geom.name.startswith(prefix) and geom.contype:
             geom.contype, geom.conaffinity = contype, conaffinity
@@ -166,8 +199,7 @@ def _attach_hand(spec: mujoco.MjSpec, side: SideModel, o: SimSettings) -> None:
             spec.add_exclude(bodyname1=a, bodyname2=b)
 
 
-def _attach_object(spec: mujoco.MjSpec, object_xml: Path, o: SimSettings) -> None:
-    child = _load_child(object_xml, spec)
+def _attach_object(spec: mujoco.MjSpec, child: mujoco.MjSpec, object_xml: Path, o: SimSettings) -> None:
     frame = spec.worldbody.add_frame(pos=list(o.scene.object_pos))
     spec.attach(child, prefix=Scene.prefix("object"), frame=frame)
     for required in ("object/bottom", "object/top"):
@@ -181,9 +213,10 @@ def build_scene(hand: HandModel, object_xml: Path | str | None, o: SimSettings) 
     spec.modelname = f"{hand.name}_scene"
     spec.compiler.degree = False
     _set_options(spec, o)
-    _add_world(spec, o)
+    child = _load_child(Path(object_xml), spec) if object_xml is not None else None
+    _add_world(spec, o, child.modelname if child is not None else None)  # the support may depend on the object
     for side in hand.sides:
-        _attach_hand(spec, side, o)
-    if object_xml is not None:
-        _attach_object(spec, Path(object_xml), o)
+        _attach_hand(spec, side, hand.gains, o)
+    if child is not None:
+        _attach_object(spec, child, Path(object_xml), o)
     return Scene(spec=spec, hand=hand, options=o, has_object=object_xml is not None)

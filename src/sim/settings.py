@@ -21,6 +21,10 @@ class SupportSettings:
     top: float  # m, height of the top face
     size: tuple[float, float, float]  # m, full extents
     friction: float
+    sizes: dict[str, tuple[float, float, float]]  # m, full extents for the objects named (instead of `size`)
+
+    def size_for(self, obj: str | None) -> tuple[float, float, float]:
+        return tuple(self.sizes.get(obj, self.size)) if obj else tuple(self.size)
 
 
 @dataclass(frozen=True)
@@ -31,6 +35,8 @@ class SceneSettings:
     support: SupportSettings
     object_pos: tuple[float, float, float]  # m, where the object's free joint starts
     hand_gravcomp: float  # body gravity compensation of the hands (0-1)
+    hand_armature: float | None  # kg m^2 (or kg) on every hand DoF; None: the hand model's own
+    hand_damping: float | None  # N m s / rad (or N s / m) on every hand DoF; None: the hand model's own
 
 
 @dataclass(frozen=True)
@@ -39,6 +45,7 @@ class CollisionSettings:
 
     hand_self: bool
     hand_hand: bool
+    hand_world: bool  # the hands touch the floor and the support
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import os
+import pickle
 import shutil
 import tempfile
 from pathlib import Path
@@ -29,6 +31,7 @@ from src.data.synthetic.hand import HandModel
 from src.data.synthetic.motions import generate, sample_params
 from src.data.synthetic.objects import OBJECTS, write_template
 
+log = logging.getLogger("data.synthetic")
 GENERATOR_VERSION = 2  # bump when the generated data changes for the same settings
 SUBJECT, USE = "s01", "u01"
 FPS = 60.0
@@ -80,7 +83,11 @@ def ensure_synthetic(obj: str, seed: int, cfg: dict[str, Any], cache_dir: str | 
     base = Path(cache_dir) / "synthetic"
     folder = base / f"{obj}-{synthetic_key(obj, seed, cfg)}"
     if (folder / "synthetic.json").exists():
-        return folder
+        problem = check_synthetic(folder, obj)
+        if problem is None:
+            return folder
+        log.warning("cached synthetic clip %s is unusable (%s); rebuilding it", folder, problem)
+        shutil.rmtree(folder, ignore_errors=True)
     base.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{obj}-", dir=base))
     try:
@@ -93,6 +100,28 @@ def ensure_synthetic(obj: str, seed: int, cfg: dict[str, Any], cache_dir: str | 
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return folder
+
+
+def _empty(path: Path) -> None:
+    raise ValueError(f"{path.name} is empty")
+
+
+def check_synthetic(folder: Path, obj: str) -> str | None:
+    """Why a generated folder cannot be used (a file missing, truncated or unreadable), or None."""
+    seq = f"{obj}_use_{USE[1:]}"
+    files = {
+        "synthetic.json": lambda p: json.loads(p.read_text()),
+        f"raw_seqs/{SUBJECT}/{seq}.object.npy": np.load,
+        f"processed/seqs/{SUBJECT}/{seq}.npy": lambda p: np.load(p, allow_pickle=True).item(),
+        f"meta/object_vtemplates/{obj}/parts.json": lambda p: json.loads(p.read_text()),
+        f"meta/object_vtemplates/{obj}/mesh.obj": lambda p: p.stat().st_size or _empty(p),
+    }
+    for name, read in files.items():
+        try:
+            read(folder / name)
+        except (OSError, ValueError, EOFError, json.JSONDecodeError, pickle.UnpicklingError) as e:
+            return f"{name}: {type(e).__name__}"
+    return None
 
 
 def synthetic_info(folder: str | os.PathLike) -> dict[str, Any]:

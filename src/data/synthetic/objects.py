@@ -10,7 +10,9 @@ to the person's right (world +x).
 
 Each part is one convex primitive (box or cylinder with its axis along canonical y), so signed distances
 are exact and cheap for placing fingers, and the penetration test can use the convex hull.
-Sizes are in metres (8-16 cm objects); masses follow from `data.object.density` (0.2-0.6 kg at 500 kg/m^3).
+Sizes are in metres (8-16 cm objects). Part masses (`MASSES`, used with `data.object.masses: source`) are in
+ARCTIC's range: the lidbox weighs as ARCTIC's box (0.96 + 0.13 kg in DexMachina's URDF), the clamshell as its
+laptop (0.90 + 0.15 kg); the booklet's follow from `data.object.density` (about 0.2 kg at 500 kg/m^3).
 """
 
 from __future__ import annotations
@@ -145,6 +147,10 @@ OBJECTS: dict[str, SyntheticObject] = {
         palm_height=0.014,
     ),
 }
+
+
+# kg per part (bottom, top); None: from data.object.density
+MASSES: dict[str, tuple[float, float] | None] = {"lidbox": (0.96, 0.13), "booklet": None, "clamshell": (0.90, 0.15)}
 
 
 def write_template(obj: SyntheticObject, folder: Path) -> None:
