@@ -30,6 +30,20 @@ headline:              # README's table: throughput on this card and the compari
   hand: allegro
 
 folders:
+  cpu-2026-12-25-touch:
+    card: CPU, 2 cores
+    date: '2026-12-25'
+    git: 4398e1c
+    recipe: reference
+    command:
+    - python -m src.eval.touch hand=<hand> clip=<ketchup-0-100 | laptop-0-300> data.format=dexmachina data.root=<the development clips> sim=cpu
+    - python -m src.eval.touch hand=<hand> clip=lidbox-0-100 sim=cpu
+    budget: 'every frame of each clip'
+    note: >-
+      Today's retargeting (no contact term) in the reference's scene, the six hands on the development clips
+      (DexMachina's processed ARCTIC s01 ketchup and laptop, not committed) and the synthetic short clip; the
+      object pinned at the demonstration's pose, C MuJoCo. `src/eval/touch.py` was added in the commit after
+      the recorded revision, which holds the retargeting that was measured.
   h200-2026-12-25-train-bench:
     card: NVIDIA H200
     date: '2026-12-25'
@@ -673,6 +687,39 @@ folders:
       every 20.
 
 tables:
+  - id: touch
+    title: Where the retargeted hands touch
+    kind: touch
+    question: >-
+      Does the retargeted motion touch the object where the demonstration does, before and after the
+      object-aware replay, with the object pinned?
+    prose: >-
+      `python -m src.eval.touch`, per frame with the object at the demonstration's pose: the demonstration's
+      contact slots a frame ((hand, part, link) pairs of the contacts artifact), those whose link is within
+      2 mm of the part, the median signed slot gap (negative: inside), the shares of slots within -5..+2 mm
+      and beyond 10 mm, and the p95 of how deep links are inside the object where they are. The bars of a
+      retargeting that grasps where the human grasped: median gap <= 2 mm, >= 60 % within -5..+2 mm, <= 10 %
+      beyond 10 mm, penetration p95 <= 10 mm; today's retargeting meets none of them on the real clips.
+    files:
+      - cpu-2026-12-25-touch/touch-ability-ketchup-0-100.json
+      - cpu-2026-12-25-touch/touch-ability-laptop-0-300.json
+      - cpu-2026-12-25-touch/touch-ability-lidbox-0-100.json
+      - cpu-2026-12-25-touch/touch-allegro-ketchup-0-100.json
+      - cpu-2026-12-25-touch/touch-allegro-laptop-0-300.json
+      - cpu-2026-12-25-touch/touch-allegro-lidbox-0-100.json
+      - cpu-2026-12-25-touch/touch-dexrobot-ketchup-0-100.json
+      - cpu-2026-12-25-touch/touch-dexrobot-laptop-0-300.json
+      - cpu-2026-12-25-touch/touch-dexrobot-lidbox-0-100.json
+      - cpu-2026-12-25-touch/touch-inspire-ketchup-0-100.json
+      - cpu-2026-12-25-touch/touch-inspire-laptop-0-300.json
+      - cpu-2026-12-25-touch/touch-inspire-lidbox-0-100.json
+      - cpu-2026-12-25-touch/touch-schunk-ketchup-0-100.json
+      - cpu-2026-12-25-touch/touch-schunk-laptop-0-300.json
+      - cpu-2026-12-25-touch/touch-schunk-lidbox-0-100.json
+      - cpu-2026-12-25-touch/touch-xhand-ketchup-0-100.json
+      - cpu-2026-12-25-touch/touch-xhand-laptop-0-300.json
+      - cpu-2026-12-25-touch/touch-xhand-lidbox-0-100.json
+
   - id: training-throughput
     title: Training throughput
     kind: train_bench

@@ -216,6 +216,11 @@ STAGES: dict[str, StageHelp] = {
         ),
         "python -m src.eval.terms method=ours clip=lidbox-0-300",
     ),
+    "touch": StageHelp(
+        "src.eval.touch",
+        (_HAND, _CLIP, ("paths.outputs", "the JSON of the figures goes to <outputs>/touch")),
+        "python -m src.eval.touch hand=inspire clip=lidbox-0-100",
+    ),
     "heatmap": StageHelp(
         "src.eval.heatmap",
         (

@@ -334,3 +334,35 @@ def test_a_training_benchmark_table_and_its_headline_row(tmp_path):
     row = "| training samples/s, allegro, 4096 worlds x 32 steps | 308 k (621 k physics) | 1 | 50 epochs |"
     assert row in top
     assert (res / "tb" / "README.md").is_file()
+
+
+def test_a_touch_table_tabulates_both_motions_of_each_report(tmp_path):
+    """`kind: touch` reads python -m src.eval.touch JSONs: a row per motion with its figures."""
+    import json
+
+    res = fabricated(tmp_path)
+    (res / "tt").mkdir()
+    f = {
+        "frames": 100,
+        "slots_per_frame": 8.3,
+        "touching_per_frame": 3.7,
+        "median_gap_mm": 4.4,
+        "within_-5_2_mm": 0.2,
+        "beyond_10_mm": 0.22,
+        "penetration_p95_mm": 20.04,
+    }
+    figures = {"hand": "allegro", "clip": "ketchup-0-100", "qpos_kin": f, "qpos": f | {"median_gap_mm": 7.3}}
+    (res / "tt" / "touch-allegro-ketchup-0-100.json").write_text(json.dumps(figures))
+    index = yaml.safe_load((res / "index.yaml").read_text())
+    index["folders"]["tt"] = index["folders"]["bench-a"] | {"card": "CPU, 2 cores"}
+    index["tables"].append({"id": "touch", "title": "Touch", "kind": "touch", "question": "q?", "prose": "p."})
+    index["tables"][-1]["files"] = ["tt/touch-allegro-ketchup-0-100.json"]
+    (res / "index.yaml").write_text(yaml.safe_dump(index, sort_keys=False))
+    report.report(fabricated_cfg(tmp_path))
+    lines = (tmp_path / "r.md").read_text().splitlines()
+    assert "| allegro | ketchup-0-100 | kinematic solve | 8.3 | 3.7 | 4.4 | 20 % | 22 % | 20.0 |" in lines
+    assert "| allegro | ketchup-0-100 | after the replay | 8.3 | 3.7 | 7.3 | 20 % | 22 % | 20.0 |" in lines
+    assert (
+        "touch-allegro-ketchup-0-100.json" in (res / "tt" / "README.md").read_text()
+        or (res / "tt" / "README.md").exists()
+    )

@@ -189,15 +189,24 @@ def folder_readme(index: Index, f: Folder, grids: dict[str, Grid]) -> str:
         t.runs = [Run(f"{f.path}/{r}", r) for r in runs]
         g = report_tables.runs_grid(index, t)
     else:
-        logs = {k: sorted(str(p.relative_to(index.root)) for p in root.glob(f"{k}-*.txt")) for k in BENCH_KINDS}
+        logs = {
+            k: sorted(str(p.relative_to(index.root)) for p in root.glob(f"{k}-*.{ext}"))
+            for k, (_, ext) in BENCH_KINDS.items()
+        }
         if not any(logs.values()):
-            raise StageError(f"{root}: neither run folders nor bench-*.txt or trainbench-*.txt logs to tabulate")
-        tables = [markdown(BENCH_KINDS[k](index, files)) + [""] for k, files in logs.items() if files]
+            raise StageError(
+                f"{root}: neither run folders nor bench-*.txt, trainbench-*.txt or touch-*.json to tabulate"
+            )
+        tables = [markdown(BENCH_KINDS[k][0](index, files)) + [""] for k, files in logs.items() if files]
         return "\n".join([*lines, *(ln for t in tables for ln in t)])
     return "\n".join([*lines, *markdown(g), ""])
 
 
-BENCH_KINDS = {"bench": report_tables.bench_grid, "trainbench": report_tables.train_bench_grid}  # by file prefix
+BENCH_KINDS = {  # a folder's logs by file prefix: the table and the files' extension
+    "bench": (report_tables.bench_grid, "txt"),
+    "trainbench": (report_tables.train_bench_grid, "txt"),
+    "touch": (report_tables.touch_grid, "json"),
+}
 
 
 def grid_readme(index: Index, table: Table, g: Grid, folder: str) -> str:

@@ -8,6 +8,7 @@ so that every number on the page is computed here from a file.
 from __future__ import annotations
 
 import functools
+import json
 import re
 import statistics
 from collections import defaultdict
@@ -141,6 +142,41 @@ def train_bench_grid(index: Index, files: list[str]) -> Grid:
         physics_text = rate_range(physics) if physics else "-"
         add_bench_row(g, index, folder, [label, variant or "-", physics_text, e2e, split, str(len(runs))])
     return count_runs(g)
+
+
+TOUCH_MOTIONS = (("qpos_kin", "kinematic solve"), ("qpos", "after the replay"))
+
+
+def touch_grid(index: Index, files: list[str]) -> Grid:
+    """One row per motion of each `python -m src.eval.touch` JSON (touch-<hand>-<clip>.json): the slots
+    touched, the median gap, the shares within -5..+2 mm and beyond 10 mm, the penetration p95."""
+    head = ["hand", "clip", "motion", "slots a frame", "within 2 mm", "median gap (mm)", "-5..+2 mm", "> 10 mm"]
+    g = Grid([*head, "penetration p95 (mm)"], [])
+    for rel in sorted(files):
+        try:
+            figures = json.loads((index.root / rel).read_text())
+            rows = [(what, figures[key]) for key, what in TOUCH_MOTIONS]
+        except (OSError, ValueError, KeyError) as e:
+            raise StageError(
+                f"{index.root / rel}: not a python -m src.eval.touch JSON ({type(e).__name__}: {e})"
+            ) from None
+        for what, f in rows:
+            g.rows.append(
+                [
+                    figures["hand"],
+                    figures["clip"],
+                    what,
+                    f"{f['slots_per_frame']:.1f}",
+                    f"{f['touching_per_frame']:.1f}",
+                    f"{f['median_gap_mm']:.1f}",
+                    f"{100 * f['within_-5_2_mm']:.0f} %",
+                    f"{100 * f['beyond_10_mm']:.0f} %",
+                    f"{f['penetration_p95_mm']:.1f}",
+                ]
+            )
+    g.folders = {index.folder_of(rel).path for rel in files}
+    g.n = f"{len(files)} reports, one a (hand, clip)"
+    return g
 
 
 def bench_grid(index: Index, files: list[str]) -> Grid:
@@ -387,6 +423,8 @@ def build(index: Index, table: Table) -> Grid:
         return bench_grid(index, table.files)
     if table.kind == "train_bench":
         return train_bench_grid(index, table.files)
+    if table.kind == "touch":
+        return touch_grid(index, table.files)
     if table.kind == "runs":
         return runs_grid(index, table)
     return grid_grid(index, table)

@@ -19,7 +19,7 @@ import yaml
 
 from src.errors import StageError
 
-KINDS = ("bench", "train_bench", "runs", "grid")
+KINDS = ("bench", "train_bench", "touch", "runs", "grid")
 
 
 @dataclass
@@ -184,7 +184,7 @@ def load(path: Path) -> Index:
         if t.kind not in KINDS:
             raise r.fail(where, f"kind '{t.kind}'; expected one of {', '.join(KINDS)}")
         t.folders = r.strings(entry, "folders", where, required=t.kind == "grid")
-        t.files = r.strings(entry, "files", where, required=t.kind in ("bench", "train_bench"))
+        t.files = r.strings(entry, "files", where, required=t.kind in ("bench", "train_bench", "touch"))
         for runs in [r.get(entry, "runs", where, list, required=t.kind == "runs") or []]:
             for j, run in enumerate(runs):
                 w = f"{where}.runs[{j}]"
