@@ -445,3 +445,8 @@ def test_a_stop_for_non_finite_rewards_blames_the_rewards_not_the_physics(tmp_pa
     physics = stops(80, 0)
     assert "80 unstable (the physics diverges" in physics and "rewards" not in physics
     assert "40 unstable" in stops(40, 40) and "40 with non-finite rewards" in stops(40, 40)
+
+
+def test_a_squeeze_of_the_wrong_kind_is_one_line(entry, tmp_path):
+    r = entry("src.eval.squeeze", "eval.squeeze=abc", f"paths.outputs={tmp_path}")
+    assert r.returncode == 2 and r.stderr.strip() == "squeeze: eval.squeeze: expected a list of numbers, got 'abc'"

@@ -78,3 +78,55 @@ def test_a_corrupt_best_checkpoint_of_a_finished_run_is_replaced_by_last(outputs
     assert "removed best-eval.npz; scoring last.pt instead" in err
     assert scored(run, "last")[0] == "last.pt" and not (run / "best.pt").exists()
     assert not (run / "eval" / "best-eval.npz").exists()  # the stale score went with its checkpoint
+
+
+def test_a_run_stopped_by_max_minutes_resumes_to_the_straight_result(outputs):
+    """The real wall-clock stop: a tiny rl.max_minutes ends the first call after its first epoch (the budget
+    is checked before each epoch), a second call with more minutes finishes the run in the same directory."""
+    straight, _ = train(outputs, "rl.max_epochs=3", "run.tag=-minutes_straight")
+    cut, r = train(outputs, "rl.max_epochs=3", "run.tag=-minutes", "rl.max_minutes=0.0001")
+    stopped_at = ckpt.load(cut / "last.pt")["iteration"]
+    assert 1 <= stopped_at < 3 and not (cut / "eval").exists() and "stopped by rl.max_minutes" in r.stderr
+    done, _ = train(outputs, "rl.max_epochs=3", "run.tag=-minutes", "rl.max_minutes=100")
+    assert done == cut
+    a, b = scored(straight), scored(done)
+    assert a[:3] == b[:3] and np.array_equal(a[3], b[3])
+
+
+@pytest.mark.slow
+def test_a_run_stopped_by_sigterm_resumes_to_the_straight_result(outputs):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from conftest import ROOT
+
+    straight, _ = train(outputs, "rl.max_epochs=6", "run.tag=-term_straight")
+    args = [*RUN, f"paths.outputs={outputs}", "rl.max_epochs=6", "run.tag=-term"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "src.rl.train", *args],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    run = straight.parent / straight.name.replace("-term_straight", "-term")
+    deadline = time.time() + 240
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            if ckpt.load(run / "last.pt")["iteration"] >= 2:
+                break
+        except Exception:  # noqa: BLE001 - not there yet, or being replaced
+            pass
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143, err[-2000:]
+    assert ckpt.load(run / "last.pt")["iteration"] < 6 and not (run / "eval").exists()
+    done, _ = train(outputs, "rl.max_epochs=6", "run.tag=-term")
+    assert done == run
+    a, b = scored(straight), scored(done)
+    assert a[:3] == b[:3] and np.array_equal(a[3], b[3])

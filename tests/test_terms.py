@@ -50,6 +50,13 @@ def test_replay_terms_count_slots_and_compare_with_the_gates(entry, stage_output
     lift = next(ln for ln in r.stdout.splitlines() if ln.startswith("lift: "))
     share = f"{100 * rise / demo_rise:.0f} % of the demonstration's {demo_rise:.1f} mm"
     assert lift == f"lift: the object rose at most {rise:.1f} mm, {share}"
+    # the grasp window: 60 steps from the demonstration's first 2 cm of rise
+    start = next(i for i, row in enumerate(rows) if row["demo_rise_mm"] >= 20.0)
+    window = rows[start : start + 60]
+    grasp = next(ln for ln in r.stdout.splitlines() if ln.startswith("grasp "))
+    assert grasp.startswith(f"grasp (steps {start + 1}-{start + len(window)}): median gap ")
+    shared = sum(w["slots_both"] for w in window) / sum(w["slots_demo"] for w in window)
+    assert f"shared slots {100 * shared:.0f} % of the demonstration's" in grasp and "0 of 4 episodes ended" in grasp
 
 
 def test_a_saved_curriculum_sets_the_replays_conditions(compose, stage_outputs):

@@ -10,9 +10,12 @@ the object part over the demonstration's contact slots (mj_geomDistance; the mea
 episode goes on); the object's position error; the running mean of the task reward that the early reset
 compares with `env.terminations.early_task`; and how far the object has risen above where it started
 (`rise_mm`) against the demonstration's rise at that frame (`demo_rise_mm`): the summary's lift line gives the
-highest rise as a share of the demonstration's. The last lines compare the weighted means with the curriculum's
-decay thresholds: a gate the replay itself stays under is one the policy must learn to pass. The last line
-printed is the CSV of the steps, in `<paths.outputs>/terms/`.
+highest rise as a share of the demonstration's, and its grasp line the figures of the `GRASP_STEPS` steps after
+the demonstration's object first rises `GRASP_RISE_MM` (the median gap, the shared slots as a share of the
+demonstration's, the rise reached as a share of the demonstrated one, and how many episodes ended in them).
+The last lines compare the weighted means with the curriculum's decay thresholds: a gate the replay itself
+stays under is one the policy must learn to pass. The last line printed is the CSV of the steps, in
+`<paths.outputs>/terms/`.
 
 `eval.target=<run dir or checkpoint>` (`eval.checkpoint`: best or last) measures a trained policy instead, on
 C MuJoCo whatever it trained on, under the same first-epoch conditions and with its run's own config (hand,
@@ -52,6 +55,7 @@ from src.rl.env import REWARD_TERMS as TERMS
 from src.rl.env import BimanualEnv
 
 log = logging.getLogger("terms")
+GRASP_RISE_MM, GRASP_STEPS = 20.0, 60  # the grasp window: from the demonstration's first 2 cm of rise, 60 steps
 WORLDS = 4
 Policy = Callable[[torch.Tensor], torch.Tensor]  # observations (B, O) -> actions (B, A)
 COLUMNS = (
@@ -190,6 +194,7 @@ def summary(r: Replay, what: str) -> None:
     means = {c: float(np.nanmean([row[c] for row in rows])) for c in COLUMNS}  # gap_mm: steps with demo contact
     print("mean " + "  ".join(f"{c}={means[c]:.4f}" for c in COLUMNS[1:]))
     print(lift_line(rows))
+    print(grasp_line(rows, r.length))
     ended = ", ".join(f"{k} {n}" for k, n in r.ends.items() if n) or "none"
     print(f"episodes: {len(r.length)}, {r.length.mean().item():.1f} steps on average; ended early by: {ended}")
     if r.curriculum is not None:
@@ -207,6 +212,25 @@ def lift_line(rows: list[dict[str, float]]) -> str:
     rise, demo = max(row["rise_mm"] for row in rows), max(row["demo_rise_mm"] for row in rows)
     share = f"{100.0 * rise / demo:.0f} % of" if demo > 1.0 else "against"
     return f"lift: the object rose at most {rise:.1f} mm, {share} the demonstration's {demo:.1f} mm"
+
+
+def grasp_line(rows: list[dict[str, float]], length: torch.Tensor) -> str:
+    """The grasp window's figures (see the module docstring), or why there is none."""
+    start = next((i for i, row in enumerate(rows) if row["demo_rise_mm"] >= GRASP_RISE_MM), None)
+    if start is None:
+        return f"grasp: the demonstration's object never rises {GRASP_RISE_MM:.0f} mm"
+    window = rows[start : start + GRASP_STEPS]
+    first, last = int(window[0]["step"]), int(window[-1]["step"])
+    gaps = [row["gap_mm"] for row in window if row["gap_mm"] == row["gap_mm"]]
+    demo = sum(row["slots_demo"] for row in window)
+    shared = sum(row["slots_both"] for row in window) / demo if demo else float("nan")
+    rise = max(row["rise_mm"] for row in window) / max(row["demo_rise_mm"] for row in window)
+    ended = int(((length >= first) & (length < last)).sum())
+    gap = f"{float(np.median(gaps)):.1f} mm" if gaps else "-"
+    return (
+        f"grasp (steps {first}-{last}): median gap {gap}, shared slots {100 * shared:.0f} % of the demonstration's, "
+        f"rise {100 * rise:.0f} % of the demonstrated, {ended} of {len(length)} episodes ended in it"
+    )
 
 
 def write_rows(path: Path, rows: list[dict[str, float]]) -> Path:
