@@ -104,6 +104,8 @@ retarget:             # src/retarget: kinematic retargeting of both hands, then 
   wrist_init: mano    # mano: human wrist_quat + palm alignment fitted per clip | palm: human palm frame per frame
   replay:
     steps: 60         # physics steps (1/120 s) with the object pinned at each frame's state
+    wrist_gain_scale: 1.0  # the wrist servos' kp and kv times this during the replay: above 1 the wrist stays
+                           # where the solve put it while contacts push the fingers out (1: the scene's gains)
     backend: null     # null: sim.backend (warp on a GPU, else cpu)
   tracking: true      # also measure free-space PD tracking of the kinematic trajectory (reported in meta;
                       # always on the C MuJoCo twin: one world stepped frame by frame)

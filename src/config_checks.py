@@ -55,6 +55,7 @@ RULES: tuple[tuple[str, str], ...] = (
     ("rl.ppo.epochs", "epochs"),
     ("rl.ppo.minibatches", "positive int"),
     ("logger.print_every", "positive int"),
+    ("retarget.replay.wrist_gain_scale", "positive"),
     ("hand.gains.*.kp", "gain"),
     ("hand.gains.*.kv", "non-negative"),
     ("hand.gains.*.force", "positive"),

@@ -235,3 +235,23 @@ def test_stage_on_synthetic_clip(name, synthetic_cfg):
         # where the human hand touches the object, some (part, link) pair is valid
         touching = np.asarray(con.meta["counts"][sm.side]["frames_with_contact_per_part"]).sum()
         assert touching > 0 and con[f"{sm.side}/valid"].any(axis=(1, 2)).sum() > 0
+
+
+def test_stiffer_wrists_scale_only_the_wrist_servos_of_a_copy(compose):
+    from src.app.config import section
+    from src.retarget.replay import stiffer_wrists
+    from src.sim.handmodel import load_hand
+    from src.sim.world import compile_scene
+
+    cfg = compose()
+    hand = load_hand(cfg.hand)
+    model, layout = compile_scene(hand, None, section(cfg, "sim"))
+    before = model.actuator_gainprm[:, 0].copy(), model.actuator_biasprm[:, :3].copy()
+    stiff = stiffer_wrists(model, layout, hand, 10.0)
+    np.testing.assert_array_equal(model.actuator_gainprm[:, 0], before[0])  # the scene's model is untouched
+    for i, sm in enumerate(hand.sides):
+        for j, group in enumerate(sm.groups):
+            a = int(layout.ctrl[i, j])
+            k = 10.0 if group != "finger" else 1.0
+            assert stiff.actuator_gainprm[a, 0] == pytest.approx(k * before[0][a])
+            np.testing.assert_allclose(stiff.actuator_biasprm[a, 1:3], k * before[1][a, 1:3])

@@ -90,7 +90,7 @@ def build(
     obj = object_states(demo)  # (T, 8)
     model, layout = compile_scene(hand, object_xml(demo), sim)
     backend = s.replay.backend_for(sim.backend)
-    q_rep, t_rep = R.replay(hand, model, layout, q_kin, obj, s.replay.steps, backend)
+    q_rep, t_rep = R.replay(hand, model, layout, q_kin, obj, s.replay.steps, backend, s.replay.wrist_gain_scale)
     before = R.penetration(model, initial_qpos(model, layout, q_kin, obj))
     after_states = initial_qpos(model, layout, q_rep, obj)
     after = R.penetration(model, after_states)

@@ -18,6 +18,7 @@ of that step says whether the gains follow the demonstration's speed (the refere
 
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass
 
@@ -29,6 +30,18 @@ from src.errors import StageError
 from src.sim.backends import make_backend
 from src.sim.handmodel import HandModel
 from src.sim.layout import SceneLayout, initial_qpos
+
+
+def stiffer_wrists(model: mujoco.MjModel, layout: SceneLayout, hand: HandModel, scale: float) -> mujoco.MjModel:
+    """A copy of `model` whose wrist actuators (translation and rotation) have kp and kv times `scale`."""
+    out = copy.deepcopy(model)
+    for i, sm in enumerate(hand.sides):
+        for j, group in enumerate(sm.groups):
+            if group != "finger":
+                a = int(layout.ctrl[i, j])
+                out.actuator_gainprm[a, 0] *= scale
+                out.actuator_biasprm[a, 1:3] *= scale
+    return out
 
 
 @dataclass
@@ -47,9 +60,13 @@ def replay(
     obj: np.ndarray,
     steps: int,
     backend: str,
+    wrist_gain_scale: float = 1.0,
 ) -> tuple[np.ndarray, float]:
-    """Physics replay of q_kin (T, 2, J) with the object pinned at obj (T, 8) -> joints (T, 2, J), seconds."""
+    """Physics replay of q_kin (T, 2, J) with the object pinned at obj (T, 8) -> joints (T, 2, J), seconds.
+    `wrist_gain_scale`: the wrist servos' kp and kv times this (on a copy of the model)."""
     t0 = time.perf_counter()
+    if wrist_gain_scale != 1.0:
+        model = stiffer_wrists(model, layout, hand, wrist_gain_scale)
     T = q_kin.shape[0]
     states = initial_qpos(model, layout, q_kin, obj)  # (T, nq)
     b = make_backend(model, T, backend, substeps=1, qpos_init=states[0])

@@ -47,6 +47,7 @@ class ReplaySettings:
 
     steps: int  # physics steps with the object pinned at each frame's state
     backend: str | None  # None: sim.backend
+    wrist_gain_scale: float  # the wrist servos' kp and kv times this during the replay
 
     def backend_for(self, sim_backend: str) -> str:
         """The replay's simulation backend: its own, or the scene's (`sim.backend`)."""
