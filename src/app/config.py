@@ -183,11 +183,3 @@ def upgrade_run_config(cfg: DictConfig) -> DictConfig:
     for key, value in missing.items():
         OmegaConf.update(cfg, key, value, force_add=True)
     return cfg
-    cfg = cfg.copy()
-    if own or "name" not in cfg.env:
-        for k in own:
-            del cfg.method[k]
-        cfg.env = OmegaConf.merge({"name": "default"}, cfg.env, own)
-    for key, value in missing.items():
-        OmegaConf.update(cfg, key, value)
-    return cfg

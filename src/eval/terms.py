@@ -72,34 +72,38 @@ COLUMNS = (
 )
 
 
+def body_geoms(model: mujoco.MjModel, body: int) -> list[int]:
+    """The colliding geoms of body `body` (its id)."""
+    return [
+        g
+        for g in range(model.ngeom)
+        if model.geom_bodyid[g] == body and model.geom_contype[g] | model.geom_conaffinity[g]
+    ]
+
+
+def distance(model: mujoco.MjModel, data: mujoco.MjData, a: list[int], b: list[int], reach: float = 0.2) -> float:
+    """Signed distance (m) between two sets of geoms in `data` (mj_geomDistance, capped at `reach` m)."""
+    fromto = np.zeros(6)
+    return min(mujoco.mj_geomDistance(model, data, i, j, reach, fromto) for i in a for j in b)
+
+
 def slot_geoms(model: mujoco.MjModel, contacts: torch.Tensor) -> list[tuple[tuple[int, ...], list[int], list[int]]]:
     """Per (side, part, link) slot of the contact sensors (2, N, K, 7): its index and the colliding geoms of the
     object part's body and of the link's body."""
     sensor_of = {int(a): i for i, a in enumerate(model.sensor_adr)}
-
-    def geoms(body: int) -> list[int]:
-        return [
-            g
-            for g in range(model.ngeom)
-            if model.geom_bodyid[g] == body and model.geom_contype[g] | model.geom_conaffinity[g]
-        ]
-
     out = []
     for slot in np.ndindex(*contacts.shape[:3]):
         sid = sensor_of[int(contacts[slot][0])]
-        out.append((slot, geoms(int(model.sensor_objid[sid])), geoms(int(model.sensor_refid[sid]))))
+        out.append(
+            (slot, body_geoms(model, int(model.sensor_objid[sid])), body_geoms(model, int(model.sensor_refid[sid])))
+        )
     return out
 
 
 def gap_mm(model: mujoco.MjModel, data: mujoco.MjData, slots: list, demo: np.ndarray, reach: float = 0.2) -> float:
     """Median over the slots the demonstration has in contact (demo (2, N, K) bool) of the signed distance (mm)
     between the link's and the part's geoms in `data` (capped at `reach` m); NaN when there is none."""
-    fromto = np.zeros(6)
-    d = [
-        min(mujoco.mj_geomDistance(model, data, a, b, reach, fromto) for a in part for b in link)
-        for slot, part, link in slots
-        if demo[slot] and part and link
-    ]
+    d = [distance(model, data, part, link, reach) for slot, part, link in slots if demo[slot] and part and link]
     return 1000.0 * float(np.median(d)) if d else float("nan")
 
 

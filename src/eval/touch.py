@@ -29,23 +29,13 @@ from src.app.env import scene_model
 from src.app.store import Store
 from src.artifacts import SIDES, atomic_file
 from src.entry import stage_main
+from src.eval.terms import body_geoms, distance
 from src.sim.layout import PARTS, initial_qpos, object_states
-
-REACH = 0.2  # m, the distance cap of mj_geomDistance
 
 
 def collision_geoms(model: mujoco.MjModel, body: str) -> list[int]:
     """The colliding geoms of `body` (by name)."""
-    b = model.body(body).id
-    return [
-        g for g in range(model.ngeom) if model.geom_bodyid[g] == b and model.geom_contype[g] | model.geom_conaffinity[g]
-    ]
-
-
-def distance(model: mujoco.MjModel, data: mujoco.MjData, a: list[int], b: list[int]) -> float:
-    """Signed distance (m) between two sets of geoms in `data` (at most REACH)."""
-    fromto = np.zeros(6)
-    return min(mujoco.mj_geomDistance(model, data, i, j, REACH, fromto) for i in a for j in b)
+    return body_geoms(model, model.body(body).id)
 
 
 def touch_figures(model: mujoco.MjModel, states: np.ndarray, valid: dict[str, np.ndarray], links: dict) -> dict:
